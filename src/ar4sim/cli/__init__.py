@@ -1,0 +1,1 @@
+"""The `ar4sim` command line, with the ros2 verbs."""

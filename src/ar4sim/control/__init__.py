@@ -1,0 +1,1 @@
+"""Hardware components, resource manager, controller manager and controllers."""

@@ -1,0 +1,1 @@
+"""Robot descriptions: xacro processing, the URDF model, URDF to MuJoCo, SRDF."""

@@ -1,0 +1,1 @@
+"""The node graph: Context, Node, topics, services, actions, parameters, clock, executors."""

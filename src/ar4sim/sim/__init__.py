@@ -1,0 +1,1 @@
+"""The MuJoCo world: SDF worlds, spawning, stepping, the simulated clock, rendering."""
