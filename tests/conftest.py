@@ -23,7 +23,9 @@ def _free_port() -> int:
 
 os.environ["ROS_DOMAIN_ID"] = str(random.randint(100, 200))
 os.environ["AR4SIM_ROUTER"] = f"tcp/127.0.0.1:{_free_port()}"
-os.environ.setdefault("AR4SIM_LOG_DIR", str(Path(os.environ.get("TMPDIR", "/tmp")) / "ar4sim-test-log"))
+os.environ.setdefault(
+    "AR4SIM_LOG_DIR", str(Path(os.environ.get("TMPDIR", "/tmp")) / "ar4sim-test-log")
+)
 
 
 @pytest.fixture
