@@ -1,0 +1,1 @@
+"""Controllers: the base contract and the controller types ar4sim ships."""

@@ -1,0 +1,1 @@
+"""Hardware components: their description (`info`), contract (`component`) and the mock system."""
