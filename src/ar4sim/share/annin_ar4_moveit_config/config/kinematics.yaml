@@ -1,0 +1,6 @@
+# Inverse kinematics of the AR4 planning group.
+ar_manipulator:
+  kinematics_solver: kdl_kinematics_plugin/KDLKinematicsPlugin
+  kinematics_solver_search_resolution: 0.005
+  kinematics_solver_timeout: 0.005  # s
+  kinematics_solver_attempts: 3
