@@ -1,0 +1,343 @@
+"""The simulated world: the one owner of the MuJoCo model, its state and the step.
+
+Everything that acts on the physics does so from a hook: each step runs the BEFORE_STEP hooks
+(in the order they were added), then `mj_step`, then the AFTER_STEP hooks (in order). A RESET
+hook runs after a reset. Spawning adds to the MjSpec and recompiles it, keeping the state (joint
+positions, velocities, time) of everything already in the world.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import threading
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ar4sim.sim.errors import SimError, SpawnError, WorldFileError
+from ar4sim.sim.pacing import Pacer, real_time_factor_from_env
+from ar4sim.sim.pose import Pose
+from ar4sim.sim.sdf import ModelInfo, SdfWorld, add_model, load_world, parse_world
+
+if TYPE_CHECKING:
+    import mujoco
+
+NS_PER_S = 1_000_000_000
+
+
+class HookStage(enum.Enum):
+    """When a hook runs: before or after each physics step, or after a reset."""
+
+    BEFORE_STEP = "before_step"
+    AFTER_STEP = "after_step"
+    RESET = "reset"
+
+
+Hook = Callable[["World"], None]
+
+
+@dataclass(frozen=True)
+class HookHandle:
+    """What `add_hook` returns; pass it to `remove_hook`."""
+
+    stage: HookStage
+    name: str
+    serial: int
+
+
+@dataclass(frozen=True)
+class StepStatus:
+    """What `step` reports: steps done, the clock after them, and whatever went wrong."""
+
+    steps: int
+    time_ns: int
+    errors: tuple[str, ...] = ()
+
+    @property
+    def ok(self) -> bool:
+        """Return True when every hook ran and the physics stayed finite."""
+        return not self.errors
+
+
+@dataclass
+class _HookEntry:
+    handle: HookHandle
+    hook: Hook
+
+
+@dataclass
+class World:
+    """One MuJoCo world built from an SDF world, with its simulated clock.
+
+    `time_ns` counts whole steps of `step_size_s`, so the clock never drifts. `paused` stops
+    `run`, not `step`: stepping a paused world by N is how Gazebo's step control works.
+    """
+
+    sdf: SdfWorld
+    real_time_factor_override: float | None = None
+    _model: mujoco.MjModel = field(init=False, repr=False)
+    _data: mujoco.MjData = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        import mujoco
+
+        self.lock = threading.RLock()
+        self._hooks: dict[HookStage, list[_HookEntry]] = {stage: [] for stage in HookStage}
+        self._serial = 0
+        self._steps = 0
+        self._generation = 0
+        self._paused = False
+        self._models: list[ModelInfo] = list(self.sdf.models)
+        self._wake = threading.Condition(self.lock)
+        rtf = self.sdf.real_time_factor
+        if self.real_time_factor_override is not None:
+            rtf = self.real_time_factor_override
+        self._pacer = Pacer(rtf)
+        try:
+            self._model = self.sdf.spec.compile()
+        except ValueError as exc:
+            raise WorldFileError(
+                f"MuJoCo cannot compile the world: {exc}", self.sdf.source
+            ) from exc
+        self._data = mujoco.MjData(self._model)
+        mujoco.mj_forward(self._model, self._data)
+        self.step_ns = max(1, round(self.sdf.step_size_s * NS_PER_S))
+
+    # -- construction ----------------------------------------------------------------------
+    @classmethod
+    def from_file(cls, path: str | Path, environ: Mapping[str, str] | None = None) -> World:
+        """Load an SDF world file; AR4SIM_RTF in `environ` overrides its real-time factor."""
+        return cls(load_world(path), real_time_factor_override=real_time_factor_from_env(environ))
+
+    @classmethod
+    def from_sdf_text(cls, text: str, environ: Mapping[str, str] | None = None) -> World:
+        """Build a world from SDF text; AR4SIM_RTF in `environ` overrides its real-time factor."""
+        return cls(parse_world(text), real_time_factor_override=real_time_factor_from_env(environ))
+
+    # -- what is in it ---------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        """Return the world's name (`<world name=…>`)."""
+        return self.sdf.name
+
+    @property
+    def model(self) -> mujoco.MjModel:
+        """Return the compiled model (replaced by every spawn; see `generation`)."""
+        return self._model
+
+    @property
+    def data(self) -> mujoco.MjData:
+        """Return the state (replaced by every spawn; see `generation`)."""
+        return self._data
+
+    @property
+    def generation(self) -> int:
+        """Return how often the model was recompiled; indices cached under another are stale."""
+        return self._generation
+
+    @property
+    def models(self) -> list[ModelInfo]:
+        """Return the models in the world, world-file models first, then spawned ones."""
+        return list(self._models)
+
+    def find_model(self, name: str) -> ModelInfo:
+        """Return the model called `name`, or raise SimError listing the names there are."""
+        for info in self._models:
+            if info.name == name:
+                return info
+        names = ", ".join(m.name for m in self._models) or "(none)"
+        raise SimError(f"no model '{name}' in world '{self.name}'; models: {names}")
+
+    def model_pose(self, name: str) -> Pose:
+        """Return the pose of model `name` in the world frame."""
+        import mujoco
+
+        info = self.find_model(name)
+        with self.lock:
+            body = mujoco.mj_name2id(self._model, mujoco.mjtObj.mjOBJ_BODY, info.canonical_body)
+            T_world_body = Pose.from_arrays(self._data.xpos[body], self._data.xquat[body])
+        return T_world_body.compose(info.T_canonical_model)
+
+    # -- clock -------------------------------------------------------------------------------
+    @property
+    def time_ns(self) -> int:
+        """Return the simulated time in integer nanoseconds."""
+        return self._steps * self.step_ns
+
+    @property
+    def time_s(self) -> float:
+        """Return the simulated time in seconds."""
+        return self.time_ns / NS_PER_S
+
+    @property
+    def paused(self) -> bool:
+        """Return whether `run` is holding the world still."""
+        return self._paused
+
+    def pause(self) -> None:
+        """Stop `run` stepping the world (explicit `step` calls still step it)."""
+        with self.lock:
+            self._paused = True
+
+    def unpause(self) -> None:
+        """Let `run` step the world again."""
+        with self.lock:
+            self._paused = False
+            self._pacer.restart()
+            self._wake.notify_all()
+
+    @property
+    def real_time_factor(self) -> float:
+        """Return the factor `run` paces to (0 = as fast as possible)."""
+        return self._pacer.real_time_factor
+
+    def set_real_time_factor(self, value: float) -> None:
+        """Pace `run` to `value` × wall time from now on (0 = as fast as possible)."""
+        with self.lock:
+            self._pacer.real_time_factor = value
+
+    # -- hooks ---------------------------------------------------------------------------------
+    def add_hook(self, stage: HookStage, hook: Hook, name: str = "") -> HookHandle:
+        """Run `hook(world)` at `stage`, after the hooks already added to that stage."""
+        with self.lock:
+            self._serial += 1
+            handle = HookHandle(stage, name or getattr(hook, "__name__", "hook"), self._serial)
+            self._hooks[stage].append(_HookEntry(handle, hook))
+            return handle
+
+    def remove_hook(self, handle: HookHandle) -> None:
+        """Stop running the hook `handle` names (no error if it is gone already)."""
+        with self.lock:
+            self._hooks[handle.stage] = [
+                e for e in self._hooks[handle.stage] if e.handle != handle
+            ]
+
+    def hooks(self, stage: HookStage) -> list[str]:
+        """Return the names of the hooks of `stage`, in the order they run."""
+        return [e.handle.name for e in self._hooks[stage]]
+
+    def _run_hooks(self, stage: HookStage, errors: list[str]) -> None:
+        for entry in list(self._hooks[stage]):
+            try:
+                entry.hook(self)
+            except Exception as exc:  # noqa: BLE001 - a failing hook must not stop the world
+                # A hook that raised once would raise every step: it is taken out and reported.
+                self.remove_hook(entry.handle)
+                errors.append(
+                    f"{stage.value} hook '{entry.handle.name}' raised {type(exc).__name__}: "
+                    f"{exc}; it was removed"
+                )
+
+    # -- stepping ---------------------------------------------------------------------------
+    def step(self, count: int = 1) -> StepStatus:
+        """Advance the world by `count` steps (hooks, physics, hooks each); never raises."""
+        import mujoco
+
+        errors: list[str] = []
+        done = 0
+        with self.lock:
+            for _ in range(max(0, count)):
+                self._run_hooks(HookStage.BEFORE_STEP, errors)
+                bad_before = self._data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+                mujoco.mj_step(self._model, self._data)
+                self._steps += 1
+                done += 1
+                if self._data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number != bad_before:
+                    errors.append(
+                        f"physics diverged at t={self.time_s:.3f} s (bad accelerations); "
+                        "MuJoCo reset the state"
+                    )
+                self._run_hooks(HookStage.AFTER_STEP, errors)
+        return StepStatus(done, self.time_ns, tuple(errors))
+
+    def run(self, stop: threading.Event, on_status: Callable[[StepStatus], None] | None = None,
+            batch: int = 1) -> None:
+        """Step until `stop` is set, paced to the real-time factor, idle while paused."""
+        while not stop.is_set():
+            with self.lock:
+                if self._paused:
+                    self._wake.wait(timeout=0.05)
+                    continue
+                status = self.step(batch)
+            if not status.ok and on_status is not None:
+                on_status(status)
+            self._pacer.wait(status.time_ns / NS_PER_S)
+
+    def reset(self) -> None:
+        """Put every body back where the world and spawns placed it, at time 0; run RESET hooks."""
+        import mujoco
+
+        errors: list[str] = []
+        with self.lock:
+            mujoco.mj_resetData(self._model, self._data)
+            mujoco.mj_forward(self._model, self._data)
+            self._steps = 0
+            self._pacer.restart()
+            self._run_hooks(HookStage.RESET, errors)
+        if errors:
+            raise SimError("; ".join(errors))
+
+    # -- spawning -----------------------------------------------------------------------------
+    def _check_name(self, name: str) -> None:
+        if not name:
+            raise SpawnError("a spawned model needs a name")
+        if any(m.name == name for m in self._models):
+            raise SpawnError(
+                f"a model named '{name}' is already in world '{self.name}'; pick another -name"
+            )
+
+    def add_to_spec(self, name: str, build: Callable[[mujoco.MjSpec], ModelInfo]) -> ModelInfo:
+        """Let `build` add a model to the spec, then recompile keeping every existing state."""
+        with self.lock:
+            self._check_name(name)
+            spec = self.sdf.spec
+            bodies_before = {id(b) for b in spec.worldbody.bodies}
+            meshes_before = {id(m) for m in spec.meshes}
+            try:
+                info = build(spec)
+                model, data = spec.recompile(self._model, self._data)
+            except (ValueError, SimError) as exc:
+                # Take the half-added model out again, so the next spawn compiles.
+                for body in spec.worldbody.bodies:
+                    if id(body) not in bodies_before:
+                        spec.delete(body)
+                for mesh in spec.meshes:
+                    if id(mesh) not in meshes_before:
+                        spec.delete(mesh)
+                raise SpawnError(f"cannot spawn '{name}': {exc}") from exc
+            self._model, self._data = model, data
+            self._generation += 1
+            self._models.append(info)
+            import mujoco
+
+            mujoco.mj_forward(self._model, self._data)
+            return info
+
+    def spawn_sdf(self, name: str, text: str, pose: Pose, source: str = "<string>") -> ModelInfo:
+        """Add the `<model>` of SDF text as `name` at `pose`."""
+        return self.add_to_spec(
+            name, lambda spec: add_model(spec, text, source=source, name=name, pose=pose)
+        )
+
+    def spawn_urdf(self, name: str, urdf: str, pose: Pose) -> ModelInfo:
+        """Add the robot of a URDF text as model `name`, its root fixed to the world at `pose`."""
+        from ar4sim.description import add_robot_to_spec
+
+        def build(spec: mujoco.MjSpec) -> ModelInfo:
+            root_body = add_robot_to_spec(spec, urdf, name=name, pose=pose)
+            return ModelInfo(
+                name=name, static=False, canonical_body=root_body,
+                T_canonical_model=Pose(), bodies=(root_body,),
+            )
+
+        return self.add_to_spec(name, build)
+
+    def is_finite(self) -> bool:
+        """Return True when positions and velocities are all finite."""
+        with self.lock:
+            return bool(
+                all(math.isfinite(v) for v in self._data.qpos)
+                and all(math.isfinite(v) for v in self._data.qvel)
+            )

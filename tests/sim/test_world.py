@@ -1,0 +1,182 @@
+"""The World steps, pauses, resets, paces and spawns while keeping what is already moving."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import mujoco
+import numpy as np
+import pytest
+
+from ar4sim.sim.errors import SimError, SpawnError
+from ar4sim.sim.pacing import Pacer, real_time_factor_from_env
+from ar4sim.sim.pose import Pose
+from ar4sim.sim.world import HookStage, World
+
+BALL = """<model name="ball"><pose>0 0 5 0 0 0</pose><link name="l">
+<inertial><mass>1</mass><inertia><ixx>0.01</ixx><iyy>0.01</iyy><izz>0.01</izz></inertia></inertial>
+<collision name="c"><geometry><sphere><radius>0.1</radius></sphere></geometry></collision>
+</link></model>"""
+
+
+def _world_text(rtf: str = "1.0", body: str = BALL, gravity: str = "0 0 -9.8") -> str:
+    return (
+        "<sdf version='1.6'><world name='test'><physics name='1ms'>"
+        f"<max_step_size>0.001</max_step_size><real_time_factor>{rtf}</real_time_factor>"
+        f"</physics><gravity>{gravity}</gravity>{body}</world></sdf>"
+    )
+
+
+def test_clock_counts_whole_steps_and_the_ball_falls() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    assert world.time_ns == 0
+    status = world.step(1000)
+    assert status.ok and status.steps == 1000
+    assert world.time_ns == 1_000_000_000 == status.time_ns
+    z = world.model_pose("ball").position[2]
+    # Free fall for 1 s from 5 m: about 5 - 9.8/2 m (semi-implicit Euler at 1 ms).
+    assert z == pytest.approx(5 - 4.9, abs=0.01)
+
+
+def test_hooks_run_in_fixed_order_around_the_physics_step() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    seen: list[tuple[str, int]] = []
+    world.add_hook(HookStage.BEFORE_STEP, lambda w: seen.append(("before-a", w.time_ns)), "a")
+    world.add_hook(HookStage.AFTER_STEP, lambda w: seen.append(("after-c", w.time_ns)), "c")
+    world.add_hook(HookStage.BEFORE_STEP, lambda w: seen.append(("before-b", w.time_ns)), "b")
+    assert world.hooks(HookStage.BEFORE_STEP) == ["a", "b"]
+    world.step(2)
+    assert seen == [
+        ("before-a", 0), ("before-b", 0), ("after-c", 1_000_000),
+        ("before-a", 1_000_000), ("before-b", 1_000_000), ("after-c", 2_000_000),
+    ]
+
+
+def test_a_failing_hook_is_removed_and_reported_not_raised() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    calls: list[int] = []
+
+    def broken(w: World) -> None:
+        raise RuntimeError("boom")
+
+    world.add_hook(HookStage.BEFORE_STEP, broken, "broken")
+    world.add_hook(HookStage.AFTER_STEP, lambda w: calls.append(w.time_ns), "fine")
+    status = world.step(3)
+    assert not status.ok
+    assert status.errors == ("before_step hook 'broken' raised RuntimeError: boom; it was removed",)
+    assert world.hooks(HookStage.BEFORE_STEP) == []
+    assert calls == [1_000_000, 2_000_000, 3_000_000]
+
+
+def test_pause_holds_run_and_explicit_steps_still_step() -> None:
+    world = World.from_sdf_text(_world_text(rtf="0"), environ={})
+    world.pause()
+    stop = threading.Event()
+    runner = threading.Thread(target=world.run, args=(stop,))
+    runner.start()
+    time.sleep(0.1)
+    assert world.time_ns == 0
+    world.step(5)
+    assert world.time_ns == 5_000_000
+    world.unpause()
+    deadline = time.monotonic() + 5
+    while world.time_ns < 100_000_000 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    stop.set()
+    runner.join(timeout=5)
+    assert not runner.is_alive()
+    assert world.time_ns >= 100_000_000
+
+
+def test_reset_puts_state_and_clock_back_and_runs_reset_hooks() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    resets: list[int] = []
+    world.add_hook(HookStage.RESET, lambda w: resets.append(w.time_ns), "r")
+    world.step(500)
+    assert world.model_pose("ball").position[2] < 4.9
+    world.reset()
+    assert world.time_ns == 0
+    assert world.model_pose("ball").position[2] == pytest.approx(5.0)
+    assert resets == [0]
+
+
+def test_run_paces_to_the_real_time_factor() -> None:
+    world = World.from_sdf_text(_world_text(rtf="0.5", body="", gravity="0 0 0"), environ={})
+    stop = threading.Event()
+    runner = threading.Thread(target=world.run, args=(stop,))
+    start = time.monotonic()
+    runner.start()
+    time.sleep(0.4)
+    stop.set()
+    runner.join(timeout=5)
+    wall = time.monotonic() - start
+    # At half real time, 0.4 s of wall time hold about 0.2 s of sim time, never much more.
+    assert 0.1 <= world.time_s <= 0.5 * wall + 0.02
+
+
+def test_rtf_from_environment_overrides_the_world_file() -> None:
+    world = World.from_sdf_text(_world_text(rtf="1.0"), environ={"AR4SIM_RTF": "0"})
+    assert world.real_time_factor == 0.0
+    world.set_real_time_factor(3.0)
+    assert world.real_time_factor == 3.0
+    assert real_time_factor_from_env({}) is None
+    for bad in ("fast", "-1", "nan"):
+        with pytest.raises(SimError, match="AR4SIM_RTF="):
+            real_time_factor_from_env({"AR4SIM_RTF": bad})
+    with pytest.raises(SimError, match=">= 0"):
+        world.set_real_time_factor(-2.0)
+
+
+def test_pacer_sleeps_until_sim_time_is_due() -> None:
+    now = [100.0]
+    slept: list[float] = []
+
+    def sleep(s: float) -> None:
+        slept.append(s)
+        now[0] += s
+
+    pacer = Pacer(2.0, clock=lambda: now[0], sleep=sleep)
+    pacer.wait(0.0)  # anchors
+    pacer.wait(1.0)  # 1 s of sim time at factor 2 is due 0.5 s later
+    assert slept == [pytest.approx(0.5)]
+    now[0] += 10.0  # far behind: no sprint to catch up, pacing starts over
+    assert pacer.wait(1.001) == 0.0
+    pacer.wait(1.201)
+    assert slept[-1] == pytest.approx(0.1)
+
+
+def test_spawn_keeps_the_state_of_what_is_already_there() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    world.step(300)
+    qpos_before = world.data.qpos.copy()
+    qvel_before = world.data.qvel.copy()
+    generation = world.generation
+    info = world.spawn_sdf("ball2", BALL, Pose((1.0, 0.0, 2.0)))
+    assert info.name == "ball2"
+    assert world.generation == generation + 1
+    assert world.time_ns == 300_000_000
+    np.testing.assert_array_equal(world.data.qpos[:7], qpos_before)
+    np.testing.assert_array_equal(world.data.qvel[:6], qvel_before)
+    np.testing.assert_allclose(world.model_pose("ball2").position, [1, 0, 2])
+    assert [m.name for m in world.models] == ["ball", "ball2"]
+    with pytest.raises(SpawnError, match="already in world 'test'"):
+        world.spawn_sdf("ball2", BALL, Pose())
+
+
+def test_failed_spawn_leaves_the_world_usable() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    broken = ("<model name='m'><link name='l'><collision name='c'><geometry><mesh>"
+              "<uri>absent.stl</uri></mesh></geometry></collision></link></model>")
+    with pytest.raises(SpawnError, match="cannot spawn 'm'"):
+        world.spawn_sdf("m", broken, Pose())
+    world.spawn_sdf("ok", BALL, Pose((0.0, 1.0, 1.0)))
+    assert world.step(10).ok
+    assert [m.name for m in world.models] == ["ball", "ok"]
+    assert mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_BODY, "m::l") == -1
+
+
+def test_unknown_model_names_the_ones_there_are() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    with pytest.raises(SimError, match="no model 'nope' in world 'test'; models: ball"):
+        world.model_pose("nope")
