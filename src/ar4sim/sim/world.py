@@ -162,6 +162,11 @@ class World:
 
     # -- clock -------------------------------------------------------------------------------
     @property
+    def step_size_s(self) -> float:
+        """Return the physics step in seconds."""
+        return self.step_ns / NS_PER_S
+
+    @property
     def time_ns(self) -> int:
         """Return the simulated time in integer nanoseconds."""
         return self._steps * self.step_ns

@@ -1,0 +1,279 @@
+"""Hardware components backed by the MuJoCo world, one per `<ros2_control>` block.
+
+They stand in for gz_ros2_control's GazeboSimSystem and the AR4 gripper's simulation system.
+
+Like Gazebo's joint velocity command, a commanded joint is driven at a velocity each physics step:
+the velocity command plus a correction towards the position command, clamped to the URDF velocity
+limit, and never past the position limits (the `min`/`max` params of the command interface, then
+the URDF limits). A mimic joint follows its source (multiplier · source + offset). An effort
+command is applied as a generalised force instead. This module and the World are the only code
+that touches `MjData`; the components touch it only from inside the world's step.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from ar4sim.control.hardware.component import HardwareComponent
+from ar4sim.control.hardware.component_parser import JointLimits
+from ar4sim.control.hardware.info import HardwareInfo
+from ar4sim.control.interfaces import (
+    HW_IF_EFFORT,
+    HW_IF_POSITION,
+    HW_IF_VELOCITY,
+    CommandInterface,
+    StateInterface,
+)
+from ar4sim.control.return_type import CallbackReturn, ReturnType
+from ar4sim.sim.world import HookHandle, HookStage, World
+
+if TYPE_CHECKING:
+    from ar4sim.control.hardware.plugins import HardwareFactory
+
+GAZEBO_SIM_SYSTEM = "gz_ros2_control/GazeboSimSystem"
+# The gripper's simulation plugin, under the names the AR4 descriptions give it.
+GRIPPER_SIM_SYSTEMS = ("annin_ar4_gazebo/ARGripperGazeboSystem", "ARGripperGazeboSystem")
+# Position error is closed over this time constant (s): a little longer than one 60 Hz control
+# period, so a trajectory sampled at that rate is followed without overshoot.
+POSITION_TIME_CONSTANT_S = 0.02
+_SUPPORTED_COMMANDS = (HW_IF_POSITION, HW_IF_VELOCITY, HW_IF_EFFORT)
+_SUPPORTED_STATES = (HW_IF_POSITION, HW_IF_VELOCITY, HW_IF_EFFORT)
+
+
+@dataclass
+class _Joint:
+    """One simulated joint: its handles, limits and MuJoCo addresses."""
+
+    name: str
+    lower: float
+    upper: float
+    max_velocity: float
+    states: dict[str, StateInterface]
+    commands: dict[str, CommandInterface]
+    mimic_of: int = -1
+    multiplier: float = 1.0
+    offset: float = 0.0
+    qpos: int = -1
+    dof: int = -1
+    # Command values copied at `write`, applied every physics step until the next write.
+    position_target: float = math.nan
+    velocity_target: float = math.nan
+    effort_target: float = math.nan
+
+
+class MujocoSystem(HardwareComponent):
+    """A ros2_control system whose joints are joints of a robot in the MuJoCo world.
+
+    `joint_prefix` is put in front of each URDF joint name to find the MuJoCo joint (the robot's
+    model scope); `joint_limits` are the URDF limits (`parse_joint_limits`).
+    """
+
+    def __init__(
+        self,
+        world: World,
+        joint_limits: Mapping[str, JointLimits],
+        joint_prefix: str = "",
+        position_time_constant_s: float = POSITION_TIME_CONSTANT_S,
+    ) -> None:
+        super().__init__()
+        self._world = world
+        self._limits = dict(joint_limits)
+        self._prefix = joint_prefix
+        self._tau = position_time_constant_s
+        self._joints: list[_Joint] = []
+        self._generation = -1
+        self._hook: HookHandle | None = None
+        self.last_error = ""
+
+    # -- lifecycle ----------------------------------------------------------------------
+    def on_init(self, info: HardwareInfo) -> CallbackReturn:
+        """Allocate the declared interfaces; refuse ones the simulation cannot provide."""
+        super().on_init(info)
+        joints: list[_Joint] = []
+        for joint in info.joints:
+            urdf = self._limits.get(joint.name)
+            lower, upper = -math.inf, math.inf
+            max_velocity = math.inf
+            if urdf is not None:
+                if urdf.has_position_limits:
+                    lower, upper = urdf.lower, urdf.upper
+                if urdf.velocity > 0:
+                    max_velocity = urdf.velocity
+            states: dict[str, StateInterface] = {}
+            for s in joint.state_interfaces:
+                if s.name not in _SUPPORTED_STATES:
+                    self.last_error = (
+                        f"joint '{joint.name}': state interface '{s.name}' is not simulated; "
+                        f"valid: {', '.join(_SUPPORTED_STATES)}"
+                    )
+                    return CallbackReturn.ERROR
+                init = 0.0 if math.isnan(s.initial_value) else s.initial_value
+                states[s.name] = StateInterface(joint.name, s.name, init)
+            commands: dict[str, CommandInterface] = {}
+            for c in joint.command_interfaces:
+                if c.name not in _SUPPORTED_COMMANDS:
+                    self.last_error = (
+                        f"joint '{joint.name}': command interface '{c.name}' is not simulated; "
+                        f"valid: {', '.join(_SUPPORTED_COMMANDS)}"
+                    )
+                    return CallbackReturn.ERROR
+                commands[c.name] = CommandInterface(joint.name, c.name, c.initial_value)
+                if c.name == HW_IF_POSITION:
+                    lower, upper = max(lower, c.min), min(upper, c.max)
+            joints.append(_Joint(joint.name, lower, upper, max_velocity, states, commands))
+        for mimic in info.mimic_joints:
+            joints[mimic.joint_index].mimic_of = mimic.mimicked_joint_index
+            joints[mimic.joint_index].multiplier = mimic.multiplier
+            joints[mimic.joint_index].offset = mimic.offset
+        self._joints = joints
+        return CallbackReturn.SUCCESS
+
+    def on_configure(self) -> CallbackReturn:
+        """Find each joint in the world; fail naming the joints the robot has."""
+        with self._world.lock:
+            return CallbackReturn.SUCCESS if self._resolve() else CallbackReturn.ERROR
+
+    def on_activate(self) -> CallbackReturn:
+        """Start applying commands every physics step, holding the joints where they are."""
+        with self._world.lock:
+            if not self._resolve():
+                return CallbackReturn.ERROR
+            self.read(0.0, 0.0)
+            for joint in self._joints:
+                joint.position_target = math.nan
+                joint.velocity_target = math.nan
+                joint.effort_target = math.nan
+            if self._hook is None:
+                self._hook = self._world.add_hook(
+                    HookStage.BEFORE_STEP, self._apply, f"hardware {self.info.name}"
+                )
+        return CallbackReturn.SUCCESS
+
+    def on_deactivate(self) -> CallbackReturn:
+        """Stop applying commands."""
+        if self._hook is not None:
+            self._world.remove_hook(self._hook)
+            self._hook = None
+        return CallbackReturn.SUCCESS
+
+    def on_shutdown(self) -> CallbackReturn:
+        """Stop applying commands."""
+        return self.on_deactivate()
+
+    # -- interfaces ---------------------------------------------------------------------------
+    def export_state_interfaces(self) -> list[StateInterface]:
+        """Return the declared state interfaces, in description order."""
+        return [h for j in self._joints for h in j.states.values()]
+
+    def export_command_interfaces(self) -> list[CommandInterface]:
+        """Return the declared command interfaces, in description order."""
+        return [h for j in self._joints for h in j.commands.values()]
+
+    # -- loop -------------------------------------------------------------------------------
+    def read(self, time_s: float, period_s: float) -> ReturnType:
+        """Copy joint positions, velocities and efforts from the world into the states."""
+        if not self._resolve():
+            return ReturnType.ERROR
+        data = self._world.data
+        for joint in self._joints:
+            states = joint.states
+            if HW_IF_POSITION in states:
+                states[HW_IF_POSITION].set_value(float(data.qpos[joint.qpos]))
+            if HW_IF_VELOCITY in states:
+                states[HW_IF_VELOCITY].set_value(float(data.qvel[joint.dof]))
+            if HW_IF_EFFORT in states:
+                effort = data.qfrc_actuator[joint.dof] + data.qfrc_applied[joint.dof]
+                states[HW_IF_EFFORT].set_value(float(effort))
+        return ReturnType.OK
+
+    def write(self, time_s: float, period_s: float) -> ReturnType:
+        """Take the commands; they act from the next physics step on."""
+        if not self._resolve():
+            return ReturnType.ERROR
+        for joint in self._joints:
+            cmd = joint.commands
+            joint.position_target = _value(cmd.get(HW_IF_POSITION))
+            joint.velocity_target = _value(cmd.get(HW_IF_VELOCITY))
+            joint.effort_target = _value(cmd.get(HW_IF_EFFORT))
+            if not math.isnan(joint.position_target):
+                joint.position_target = min(max(joint.position_target, joint.lower), joint.upper)
+        return ReturnType.OK
+
+    def _apply(self, world: World) -> None:
+        """Drive each commanded joint for one physics step (a BEFORE_STEP hook)."""
+        if not self._resolve():
+            return
+        data = world.data
+        dt = world.step_size_s
+        tau = max(self._tau, dt)
+        for joint in self._joints:
+            if joint.mimic_of >= 0:
+                continue
+            q = float(data.qpos[joint.qpos])
+            if not math.isnan(joint.effort_target):
+                data.qfrc_applied[joint.dof] = joint.effort_target
+            elif not math.isnan(joint.position_target):
+                feed = 0.0 if math.isnan(joint.velocity_target) else joint.velocity_target
+                self._drive(data, joint, q, feed + (joint.position_target - q) / tau, dt)
+            elif not math.isnan(joint.velocity_target):
+                self._drive(data, joint, q, joint.velocity_target, dt)
+        # Mimic joints last, so that they follow the velocity their source got this step.
+        for joint in self._joints:
+            if joint.mimic_of < 0:
+                continue
+            source = self._joints[joint.mimic_of]
+            q = float(data.qpos[joint.qpos])
+            target = joint.multiplier * float(data.qpos[source.qpos]) + joint.offset
+            feed = joint.multiplier * float(data.qvel[source.dof])
+            self._drive(data, joint, q, feed + (target - q) / tau, dt)
+
+    @staticmethod
+    def _drive(data: object, joint: _Joint, q: float, velocity: float, dt: float) -> None:
+        """Set the joint velocity, clamped to the velocity limit and stopping at position limits."""
+        velocity = min(max(velocity, -joint.max_velocity), joint.max_velocity)
+        if q + velocity * dt > joint.upper:
+            velocity = max(0.0, (joint.upper - q) / dt) if q <= joint.upper else 0.0
+        elif q + velocity * dt < joint.lower:
+            velocity = min(0.0, (joint.lower - q) / dt) if q >= joint.lower else 0.0
+        data.qvel[joint.dof] = velocity  # type: ignore[attr-defined]
+
+    def _resolve(self) -> bool:
+        """Look the joints up in the world's current model (once per recompile)."""
+        world = self._world
+        if self._generation == world.generation:
+            return True
+        import mujoco
+
+        model = world.model
+        for joint in self._joints:
+            jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, self._prefix + joint.name)
+            if jid < 0 or int(model.jnt_type[jid]) not in (
+                int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)
+            ):
+                self.last_error = (
+                    f"hardware '{self.info.name}': joint '{joint.name}' is not a hinge or slide "
+                    f"joint '{self._prefix}{joint.name}' of the world"
+                )
+                return False
+            joint.qpos = int(model.jnt_qposadr[jid])
+            joint.dof = int(model.jnt_dofadr[jid])
+        self._generation = world.generation
+        return True
+
+
+def _value(handle: CommandInterface | None) -> float:
+    return math.nan if handle is None else handle.get_value()
+
+
+def sim_hardware(
+    world: World, joint_limits: Mapping[str, JointLimits], joint_prefix: str = ""
+) -> dict[str, HardwareFactory]:
+    """Return the simulated plugins by name, bound to one robot of `world`."""
+
+    def factory() -> HardwareComponent:
+        return MujocoSystem(world, joint_limits, joint_prefix)
+
+    return {GAZEBO_SIM_SYSTEM: factory, **{name: factory for name in GRIPPER_SIM_SYSTEMS}}
