@@ -12,7 +12,7 @@ import importlib
 import sys
 
 # Verb modules, in the order `--help` lists them. Add a verb by adding its module here.
-VERBS: tuple[str, ...] = ()
+VERBS: tuple[str, ...] = ("interface",)
 
 
 def build_parser() -> argparse.ArgumentParser:

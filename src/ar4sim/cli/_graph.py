@@ -1,0 +1,411 @@
+"""What the graph verbs share: joining the graph, bounded waits, names, and message text.
+
+The verbs (`topic`, `service`, `action`, `node`, `param`, `interface`) print what ros2cli prints.
+Their errors are `CliError`s, each with the exit code the command ends with; `command` turns one
+into a single `error: …` line on stderr instead of a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import functools
+import math
+import os
+import re
+import sys
+import time
+from collections.abc import Callable, Iterator, Sequence
+from typing import TYPE_CHECKING, Any, TypeVar
+
+if TYPE_CHECKING:
+    from ar4sim.graph import Context  # type: ignore[attr-defined]
+    from ar4sim.msgs.store import TypeStore
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+
+DEFAULT_TRUNCATE_LENGTH = 128
+"""Strings and arrays longer than this are cut in printed messages, as ros2 does."""
+
+DEFAULT_SPIN_TIME_S = 0.5
+"""How long a listing waits for discovery (ros2 without its daemon waits the same)."""
+
+_POLL_S = 0.02
+
+T = TypeVar("T")
+
+
+class CliError(Exception):
+    """A command failed in a way the user can act on; `exit_code` is what the command returns."""
+
+    exit_code = EXIT_FAILURE
+
+
+class UsageError(CliError):
+    """The command line was wrong: an unknown type, malformed YAML values, a bad name."""
+
+    exit_code = EXIT_USAGE
+
+
+class WaitTimeoutError(CliError):
+    """What the command waited for did not appear within its --timeout."""
+
+
+class CommandFailedError(CliError):
+    """The graph answered, but not with what the command needed (no such node, a failed call)."""
+
+
+def command(
+    body: Callable[[argparse.Namespace], int], *, interrupted: int = EXIT_INTERRUPTED
+) -> Callable[[argparse.Namespace], int]:
+    """Return `body` wrapped so that errors print one line and Ctrl-C ends with `interrupted`."""
+
+    @functools.wraps(body)
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return body(args)
+        except CliError as exc:
+            _print_error(str(exc))
+            return exc.exit_code
+        except KeyboardInterrupt:
+            return interrupted
+        except BrokenPipeError:
+            # The reader went away (`| head`): stop writing, quietly, as line tools do.
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            return EXIT_OK
+
+    return run
+
+
+def _print_error(text: str) -> None:
+    sys.stdout.flush()
+    print(f"error: {text}", file=sys.stderr, flush=True)
+
+
+def print_line(text: str = "", end: str = "\n") -> None:
+    """Print `text` and flush, so that a pipe or a test reading our stdout sees it at once."""
+    print(text, end=end, flush=True)
+
+
+# ------------------------------------------------------------------------- arguments
+
+
+def _number(text: str, kind: type[float] | type[int], ok: Callable[[Any], bool], want: str) -> Any:
+    try:
+        value = kind(text)
+    except ValueError:
+        value = None
+    if value is None or not ok(value):
+        raise argparse.ArgumentTypeError(f"expected {want}, got '{text}'")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """Return `text` as a finite float > 0 (an argparse type)."""
+    value: float = _number(text, float, lambda v: 0.0 < v < math.inf, "a number > 0")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """Return `text` as an int > 0 (an argparse type)."""
+    value: int = _number(text, int, lambda v: v > 0, "a whole number > 0")
+    return value
+
+
+def nonnegative_int(text: str) -> int:
+    """Return `text` as an int >= 0 (an argparse type)."""
+    value: int = _number(text, int, lambda v: v >= 0, "a whole number >= 0")
+    return value
+
+
+def add_timeout_argument(
+    parser: argparse.ArgumentParser, what: str, default: float | None = None
+) -> None:
+    """Add `--timeout S`: how long to wait for `what` before failing (None: forever)."""
+    shown = "wait forever" if default is None else f"default: {default:g}"
+    parser.add_argument(
+        "--timeout",
+        metavar="S",
+        type=positive_float,
+        default=default,
+        help=f"seconds to wait for {what} before giving up with an error ({shown})",
+    )
+
+
+def add_spin_time_argument(parser: argparse.ArgumentParser) -> None:
+    """Add `--spin-time S`: how long a listing waits for discovery."""
+    parser.add_argument(
+        "--spin-time",
+        metavar="S",
+        type=positive_float,
+        default=DEFAULT_SPIN_TIME_S,
+        help="seconds to wait for the graph to be discovered (default: %(default)s)",
+    )
+
+
+def add_verb_parsers(
+    parser: argparse.ArgumentParser, dest: str
+) -> argparse._SubParsersAction[argparse.ArgumentParser]:
+    """Return the sub-verb parsers of `parser`, with help printed when no sub-verb is given."""
+    sub = parser.add_subparsers(dest=dest, metavar="VERB")
+
+    def missing(_: argparse.Namespace) -> int:
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE
+
+    parser.set_defaults(func=missing)
+    return sub
+
+
+# ----------------------------------------------------------------------------- graph
+
+
+@contextlib.contextmanager
+def open_context() -> Iterator[Context]:
+    """Yield a graph Context joined to the router this host runs (ROS_DOMAIN_ID, AR4SIM_ROUTER)."""
+    from ar4sim.graph import Context  # type: ignore[attr-defined]
+    from ar4sim.graph.errors import GraphError
+
+    try:
+        ctx = Context()
+    except GraphError as exc:
+        raise CommandFailedError(f"cannot join the graph: {exc}") from exc
+    try:
+        yield ctx
+    finally:
+        ctx.close()
+
+
+def wait_until(
+    found: Callable[[], T | None], timeout_s: float | None, what: str, poll_s: float = _POLL_S
+) -> T:
+    """Return the first non-None `found()`; raise WaitTimeoutError naming `what` after timeout_s."""
+    deadline = None if timeout_s is None else time.monotonic() + timeout_s
+    while True:
+        value = found()
+        if value is not None:
+            return value
+        if deadline is not None and time.monotonic() >= deadline:
+            raise WaitTimeoutError(f"no {what} appeared within {float(timeout_s or 0.0)} s")
+        time.sleep(poll_s)
+
+
+def settle(spin_time_s: float, ready: Callable[[], bool] | None = None) -> None:
+    """Give discovery `spin_time_s` to fill the graph, returning early once `ready()` holds."""
+    deadline = time.monotonic() + spin_time_s
+    while time.monotonic() < deadline:
+        if ready is not None and ready():
+            return
+        time.sleep(_POLL_S)
+
+
+# ----------------------------------------------------------------------------- names
+
+_TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def absolute_name(name: str, kind: str = "topic") -> str:
+    """Return `name` made absolute (the command's node sits in `/`), or raise UsageError."""
+    full = name if name.startswith("/") else "/" + name
+    tokens = full[1:].split("/")
+    if full == "/" or not all(_TOKEN.match(token) for token in tokens):
+        raise UsageError(
+            f"invalid {kind} name '{name}': a name is '/'-separated tokens of letters, digits and"
+            " '_' that do not start with a digit (e.g. '/left/joint_states')"
+        )
+    return full
+
+
+def is_hidden(name: str) -> bool:
+    """Return True where a token of `name` starts with '_' (hidden, as ROS 2 defines it)."""
+    return any(token.startswith("_") for token in name.split("/"))
+
+
+def node_full_name(namespace: str, name: str) -> str:
+    """Return '/ns/name' from a namespace and a node name."""
+    return namespace.rstrip("/") + "/" + name
+
+
+# -------------------------------------------------------------------------- messages
+
+
+def message_store() -> TypeStore:
+    """Return the store of every interface ar4sim knows."""
+    from ar4sim.msgs.store import default_store
+
+    return default_store()
+
+
+def unknown_type_text(exc: Exception, noun: str, kind: str) -> str:
+    """Return the error line for an unknown type: the name, the closest known ones, a hint."""
+    name = getattr(exc, "name", "?")
+    close: tuple[str, ...] = getattr(exc, "suggestions", ())
+    found = f"; closest known: {', '.join(close)}" if close else ""
+    return (
+        f"unknown {noun} type '{name}'{found} (`ar4sim interface list` shows the known types;"
+        f" a {noun} type is written pkg/{kind}/Name)"
+    )
+
+
+def resolve_type(store: TypeStore, name: str, kind: str) -> str:
+    """Return the full name of interface `name` of `kind` (msg|srv|action), or raise UsageError."""
+    from ar4sim.msgs.errors import UnknownTypeError
+
+    noun = {"msg": "message", "srv": "service", "action": "action"}[kind]
+    parts = name.split("/")
+    # `pkg/Name` means the kind the command needs, as ros2 reads it.
+    full = f"{parts[0]}/{kind}/{parts[1]}" if len(parts) == 2 and all(parts) else name
+    try:
+        resolved = store.resolve_name(full)
+        found = store.kind(resolved)
+    except UnknownTypeError as exc:
+        raise UsageError(unknown_type_text(exc, noun, kind)) from None
+    if found != kind or resolved not in store.names(kind):
+        raise UsageError(
+            f"'{name}' is not a {noun} type (`ar4sim interface list` shows the known types;"
+            f" a {noun} type is written pkg/{kind}/Name)"
+        )
+    return resolved
+
+
+def parse_values(text: str, what: str) -> dict[str, Any]:
+    """Return the YAML mapping `text` (VALUES, GOAL…), or raise UsageError saying what is wrong."""
+    import yaml
+
+    try:
+        loaded = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise UsageError(
+            f"{what} is not valid YAML{where}: {problem}; expected a mapping such as"
+            " \"{data: hi}\""
+        ) from exc
+    if loaded is None:
+        return {}
+    if not isinstance(loaded, dict):
+        raise UsageError(
+            f"{what} must be a YAML mapping of field names to values (e.g. \"{{data: hi}}\"),"
+            f" got {type(loaded).__name__} {text!r}"
+        )
+    return loaded
+
+
+def fill(store: TypeStore, type_name: str, values: dict[str, Any], what: str) -> Any:
+    """Return a `type_name` message filled from `values`, or raise UsageError naming the field."""
+    from ar4sim.msgs.errors import MessageError
+    from ar4sim.msgs.yaml import fill_message
+
+    try:
+        return fill_message(store, type_name, values)
+    except MessageError as exc:
+        raise UsageError(f"{what} does not fit {type_name}: {exc}") from exc
+
+
+def message_fields(msg: Any) -> list[tuple[str, Any]]:
+    """Return the (name, value) pairs of a message, in definition order."""
+    import dataclasses
+
+    return [
+        (field.name, getattr(msg, field.name))
+        for field in dataclasses.fields(msg)
+        if field.name != "__msgtype__"
+    ]
+
+
+def _is_message(value: object) -> bool:
+    return hasattr(value, "__msgtype__")
+
+
+def to_plain(value: Any, truncate_length: int | None = None) -> Any:
+    """Return a field value as plain YAML-able data, cut as ros2 echo cuts strings and arrays."""
+    import numpy as np
+    import yaml
+
+    if _is_message(value):
+        return yaml.safe_load(message_to_yaml(value, truncate_length))
+    if isinstance(value, bytes):
+        value = list(value)
+    if isinstance(value, str):
+        if truncate_length is not None and len(value) > truncate_length:
+            return value[:truncate_length] + "..."
+        return value
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, list | tuple):
+        if truncate_length is not None and len(value) > truncate_length:
+            return [to_plain(item, truncate_length) for item in value[:truncate_length]] + ["..."]
+        return [to_plain(item, truncate_length) for item in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def dump_yaml(data: Any) -> str:
+    """Return `data` as block YAML with keys in their given order, as ros2 prints messages."""
+    import yaml
+
+    return yaml.safe_dump(
+        data, allow_unicode=True, width=sys.maxsize, default_flow_style=False, sort_keys=False
+    )
+
+
+def message_to_yaml(value: Any, truncate_length: int | None = None) -> str:
+    """Return a message (or a single field value) as the YAML text ros2 echo prints."""
+    if _is_message(value):
+        from ar4sim.msgs.yaml import to_yaml
+
+        return to_yaml(value, truncate_length=truncate_length)
+    return dump_yaml(to_plain(value, truncate_length))
+
+
+def message_repr(value: Any) -> str:
+    """Return `value` written as rclpy writes a message: `std_msgs.msg.String(data='hi')`."""
+    import numpy as np
+
+    if _is_message(value):
+        type_name = value.__msgtype__.replace("/", ".")
+        inner = ", ".join(f"{name}={message_repr(item)}" for name, item in message_fields(value))
+        return f"{type_name}({inner})"
+    if isinstance(value, np.ndarray):
+        return repr(value.tolist())
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(message_repr(item) for item in value) + "]"
+    if isinstance(value, np.generic):
+        return repr(value.item())
+    return repr(value)
+
+
+def select_field(msg: Any, path: Sequence[str], spec: str) -> Any:
+    """Return the field of `msg` at dotted `path`, or raise UsageError listing the valid names."""
+    value = msg
+    for depth, name in enumerate(path):
+        if not _is_message(value):
+            raise UsageError(
+                f"invalid field '{spec}': '{'.'.join(path[:depth])}' is not a message, it has no"
+                f" field '{name}'"
+            )
+        names = [field for field, _ in message_fields(value)]
+        if name not in names:
+            raise UsageError(
+                f"invalid field '{spec}': {value.__msgtype__} has no field '{name}'; its fields:"
+                f" {', '.join(names)}"
+            )
+        value = getattr(value, name)
+    return value
+
+
+def env_domain_id() -> int:
+    """Return ROS_DOMAIN_ID (0 when unset), or raise UsageError where it is not a number."""
+    text = os.environ.get("ROS_DOMAIN_ID", "").strip()
+    if not text:
+        return 0
+    try:
+        return int(text)
+    except ValueError:
+        raise UsageError(f"ROS_DOMAIN_ID must be a whole number 0..232, got '{text}'") from None
