@@ -180,3 +180,28 @@ def test_unknown_model_names_the_ones_there_are() -> None:
     world = World.from_sdf_text(_world_text(), environ={})
     with pytest.raises(SimError, match="no model 'nope' in world 'test'; models: ball"):
         world.model_pose("nope")
+
+
+def test_control_loop_runs_at_its_rate_in_sim_time() -> None:
+    from ar4sim.sim.control_loop import ControlLoop
+
+    world = World.from_sdf_text(_world_text(body="", gravity="0 0 0"), environ={})
+    calls: list[tuple[float, float]] = []
+    loop = ControlLoop(lambda t, p: calls.append((t, p)), 60.0)
+    world.add_hook(HookStage.BEFORE_STEP, loop, "cm")
+    world.step(1000)
+    # 60 cycles in one simulated second: at 0, then the first step at or after each k/60 s.
+    assert loop.cycles == len(calls) == 60
+    assert calls[0] == (0.0, 0.0)
+    assert calls[1] == (pytest.approx(0.017), pytest.approx(0.017))
+    assert calls[-1][0] == pytest.approx(0.984)
+    periods = [p for _, p in calls[1:]]
+    assert min(periods) == pytest.approx(0.016) and max(periods) == pytest.approx(0.017)
+    world.step(10_000)
+    assert loop.cycles == 660  # no drift over 11 s
+    loop.reset()
+    world.reset()
+    world.step(1)
+    assert loop.cycles == 1 and calls[-1] == (0.0, 0.0)
+    with pytest.raises(SimError, match="update_rate must be > 0 Hz"):
+        ControlLoop(lambda t, p: None, 0.0)
