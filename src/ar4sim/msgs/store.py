@@ -1,0 +1,539 @@
+"""The type store: every ROS 2 Jazzy interface the system uses, with CDR, hashes and wire names.
+
+It is the rosbags ROS 2 Jazzy store plus the interfaces rosbags lacks, which live as .msg, .srv
+and .action files under ``interfaces/`` and are parsed and registered when the store is built.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from rosbags.interfaces import Nodetype
+from rosbags.typesys import Stores, get_typestore
+from rosbags.typesys.base import TypesysError, normalize_fieldname
+
+from . import hashing
+from .definitions import (
+    INTERFACES_DIR,
+    ParsedInterfaces,
+    check_references,
+    find_interfaces,
+    parse_interfaces,
+)
+from .descriptors import ActionType, ServiceType
+from .errors import (
+    DefinitionError,
+    DeserializationError,
+    FieldError,
+    SerializationError,
+    UnknownTypeError,
+)
+from .interface_text import render_definition
+from .names import KINDS, dds_type_name, split_name
+
+#: numpy dtype of each numeric base type, used for arrays and sequences.
+NUMPY_DTYPES: Mapping[str, Any] = {
+    "bool": np.bool_,
+    "byte": np.uint8,
+    "char": np.uint8,
+    "octet": np.uint8,
+    "int8": np.int8,
+    "uint8": np.uint8,
+    "int16": np.int16,
+    "uint16": np.uint16,
+    "int32": np.int32,
+    "uint32": np.uint32,
+    "int64": np.int64,
+    "uint64": np.uint64,
+    "float32": np.float32,
+    "float64": np.float64,
+}
+
+# Defaults written in upstream Jazzy .msg files of types the rosbags store ships, spelt as there;
+# rosbags keeps no field defaults, and these are the only ones in those packages that are not
+# the type's zero.
+_STORE_DEFAULTS: Mapping[str, Mapping[str, Any]] = {
+    "geometry_msgs/msg/Quaternion": {"x": 0, "y": 0, "z": 0, "w": 1},
+    "sensor_msgs/msg/NavSatStatus": {"status": -2},
+}
+
+_CANCEL_GOAL = "action_msgs/srv/CancelGoal"
+_GOAL_STATUS_ARRAY = "action_msgs/msg/GoalStatusArray"
+# Unknown-name suggestions: how many, and how alike they must be.
+_SUGGESTIONS = 3
+_SUGGESTION_CUTOFF = 0.6
+# A CDR payload may end with up to this much alignment padding after its last field.
+_MAX_TRAILING_PADDING = 3
+_HEADER_LE = b"\x00\x01"
+_HEADER_BE = b"\x00\x00"
+
+
+def _base_default(base: str) -> Any:
+    """Return the ROS default of a base type: 0, 0.0, False or ''."""
+    if base in ("string", "wstring"):
+        return ""
+    if base == "bool":
+        return False
+    if base.startswith("float"):
+        return 0.0
+    return 0
+
+
+class TypeStore:
+    """Message, service and action types by name; build one with :func:`default_store`.
+
+    The store does not change once built. Every method takes full type names
+    (``std_msgs/msg/String``); :meth:`resolve_name` also accepts ``std_msgs/String``.
+    """
+
+    def __init__(self, extra_dirs: Sequence[Path] = ()) -> None:
+        """Build the Jazzy store, add the bundled interfaces and those under ``extra_dirs``."""
+        self._rb = get_typestore(Stores.ROS2_JAZZY)
+        files = find_interfaces(INTERFACES_DIR)
+        for folder in extra_dirs:
+            files.extend(find_interfaces(Path(folder)))
+        parsed = parse_interfaces(files)
+        check_references(parsed, self._rb.fielddefs)
+        try:
+            self._rb.register(parsed.typesdict)
+        except TypesysError as exc:
+            raise DefinitionError(f"cannot register interface types: {exc}") from exc
+        self._texts = dict(parsed.texts)
+        self._defaults: dict[str, Mapping[str, Any]] = {**_STORE_DEFAULTS, **parsed.defaults}
+        self._kinds = self._collect_kinds(parsed)
+        self._composites = self._collect_composites(parsed)
+        self._listed = tuple(sorted(n for n, k in self._kinds.items() if split_name(n).kind == k))
+        self._hashes = {name: self._compute_hash(name) for name in self._kinds}
+        self._services = {
+            name: self._make_service(name, *parts) for name, parts in parsed.services.items()
+        }
+        self._actions = {
+            name: self._make_action(name, *parts) for name, parts in parsed.actions.items()
+        }
+
+    # -- building ---------------------------------------------------------------------------
+
+    def _collect_kinds(self, parsed: ParsedInterfaces) -> dict[str, str]:
+        """Return the kind of every known name: messages, services and actions."""
+        kinds = {name: "msg" for name in self._rb.fielddefs}
+        kinds.update({name: "srv" for name in parsed.services})
+        kinds.update({name: "action" for name in parsed.actions})
+        return kinds
+
+    def _collect_composites(self, parsed: ParsedInterfaces) -> dict[str, list[hashing.FieldSpec]]:
+        """Return the members rosidl hashes for service and action types."""
+        composites: dict[str, list[hashing.FieldSpec]] = {}
+        for name, (req, res, event) in parsed.services.items():
+            composites[name] = [
+                ("request_message", (Nodetype.NAME, req)),
+                ("response_message", (Nodetype.NAME, res)),
+                ("event_message", (Nodetype.NAME, event)),
+            ]
+        members = ("goal", "result", "feedback", "send_goal_service", "get_result_service")
+        for name, parts in parsed.actions.items():
+            composites[name] = [
+                (member, (Nodetype.NAME, part))
+                for member, part in zip((*members, "feedback_message"), parts, strict=True)
+            ]
+        return composites
+
+    def _raw_fields(self, name: str) -> Sequence[tuple[str, Any]]:
+        """Return a message type's rosbags field list, placeholder member included."""
+        fields: Sequence[tuple[str, Any]] = self._rb.fielddefs[name][1]
+        return fields
+
+    def _struct_fields(self, name: str) -> Sequence[hashing.FieldSpec]:
+        """Return the members of a message, service or action type, for hashing."""
+        if name in self._composites:
+            return self._composites[name]
+        if name not in self._rb.fielddefs:
+            raise DefinitionError(f"type {name!r} refers to an unknown type")
+        return self._rb.fielddefs[name][1]
+
+    def _compute_hash(self, name: str) -> str:
+        """Return the RIHS01 hash of ``name``."""
+        return hashing.rihs01(hashing.type_description(name, self._struct_fields))
+
+    def _make_service(self, name: str, request: str, response: str, event: str) -> ServiceType:
+        """Return the descriptor of service ``name``."""
+        return ServiceType(
+            name=name,
+            request=request,
+            response=response,
+            type_hash=self._hashes[name],
+            dds_type_name=dds_type_name(name),
+            event=event,
+            request_class=self._rb.types[request],
+            response_class=self._rb.types[response],
+        )
+
+    def _make_action(
+        self,
+        name: str,
+        goal: str,
+        result: str,
+        feedback: str,
+        send_goal: str,
+        get_result: str,
+        feedback_message: str,
+    ) -> ActionType:
+        """Return the descriptor of action ``name``."""
+        return ActionType(
+            name=name,
+            goal=goal,
+            result=result,
+            feedback=feedback,
+            send_goal=self._services[send_goal],
+            get_result=self._services[get_result],
+            feedback_message=feedback_message,
+            feedback_message_hash=self._hashes[feedback_message],
+            feedback_message_dds_type_name=dds_type_name(feedback_message),
+            cancel_goal=self._services[_CANCEL_GOAL],
+            status=_GOAL_STATUS_ARRAY,
+            status_hash=self._hashes[_GOAL_STATUS_ARRAY],
+            status_dds_type_name=dds_type_name(_GOAL_STATUS_ARRAY),
+            type_hash=self._hashes[name],
+        )
+
+    # -- names ------------------------------------------------------------------------------
+
+    def _unknown(self, name: str, detail: str = "") -> UnknownTypeError:
+        """Return the error for an unknown name, with the closest known names."""
+        close = difflib.get_close_matches(
+            name, self._kinds, n=_SUGGESTIONS, cutoff=_SUGGESTION_CUTOFF
+        )
+        if not close and "/" in name:
+            base = name.rsplit("/", 1)[-1].lower()
+            close = [n for n in self._listed if n.rsplit("/", 1)[-1].lower() == base]
+        return UnknownTypeError(name, tuple(close[:_SUGGESTIONS]), detail)
+
+    def resolve_name(self, name: str) -> str:
+        """Return the full name of ``name``, accepting the ``pkg/Name`` shorthand of the ros2 CLI.
+
+        The shorthand is tried as a message, then a service, then an action.
+        """
+        if name in self._kinds:
+            return name
+        parts = name.split("/")
+        if len(parts) == 2 and all(parts):
+            for kind in KINDS:
+                full = f"{parts[0]}/{kind}/{parts[1]}"
+                if full in self._kinds:
+                    return full
+        raise self._unknown(name)
+
+    def kind(self, name: str) -> str:
+        """Return what ``name`` denotes: ``"msg"``, ``"srv"`` or ``"action"``.
+
+        Request, response, goal, result and feedback types are messages (``"msg"``); the
+        send-goal and get-result parts of an action are services (``"srv"``).
+        """
+        try:
+            return self._kinds[name]
+        except KeyError:
+            raise self._unknown(name) from None
+
+    def names(self, kind: str | None = None, *, derived: bool = False) -> tuple[str, ...]:
+        """Return the interfaces ``ros2 interface list`` would show, optionally of one kind.
+
+        With ``derived``, also the types made from services and actions (``X_Request``,
+        ``X_Goal``, ``X_SendGoal``, ...), each under the kind :meth:`kind` gives it.
+        """
+        if kind is not None and kind not in KINDS:
+            raise ValueError(f"kind must be one of {', '.join(KINDS)} or None, not {kind!r}")
+        pool = tuple(sorted(self._kinds)) if derived else self._listed
+        if kind is None:
+            return pool
+        return tuple(n for n in pool if self._kinds[n] == kind)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._kinds
+
+    def dds_type_name(self, name: str) -> str:
+        """Return the DDS type name in rmw keys: ``std_msgs::msg::dds_::String_``.
+
+        A service's name is also the name of its request and response on the wire.
+        """
+        self.kind(name)
+        return dds_type_name(name)
+
+    def type_hash(self, name: str) -> str:
+        """Return the RIHS01 type hash of a message, service or action type."""
+        try:
+            return self._hashes[name]
+        except KeyError:
+            raise self._unknown(name) from None
+
+    # -- types ------------------------------------------------------------------------------
+
+    def _message_name(self, name: str) -> str:
+        """Check that ``name`` is a message type and return it."""
+        kind = self._kinds.get(name)
+        if kind == "msg":
+            return name
+        if kind is None:
+            raise self._unknown(name)
+        raise UnknownTypeError(
+            name,
+            detail=f"it is a {'service' if kind == 'srv' else 'action'}, not a message; "
+            f"use {'service' if kind == 'srv' else 'action'}() for its message types",
+        )
+
+    def message(self, name: str) -> type:
+        """Return the message class (a rosbags dataclass) of ``name``."""
+        return self._rb.types[self._message_name(name)]
+
+    def fields(self, name: str) -> tuple[tuple[str, Any], ...]:
+        """Return ``(field name, rosbags descriptor)`` of each field of a message, in order.
+
+        The placeholder member of an empty message is left out.
+        """
+        return tuple(
+            (fname, desc)
+            for fname, desc in self._rb.fielddefs[self._message_name(name)][1]
+            if fname != hashing.EMPTY_MEMBER[0]
+        )
+
+    def constants(self, name: str) -> dict[str, Any]:
+        """Return the constants a message type defines, ``{NAME: value}``."""
+        return {cname: value for cname, _, value in self._rb.fielddefs[self._message_name(name)][0]}
+
+    def service(self, name: str) -> ServiceType:
+        """Return the descriptor of a service type (``pkg/srv/X`` or an action's part)."""
+        try:
+            return self._services[name]
+        except KeyError:
+            raise self._unknown(name, "not a service type") from None
+
+    def action(self, name: str) -> ActionType:
+        """Return the descriptor of an action type."""
+        try:
+            return self._actions[name]
+        except KeyError:
+            raise self._unknown(name, "not an action type") from None
+
+    def definition(self, name: str) -> str:
+        """Return the definition as ``ros2 interface show`` prints it, nested types expanded."""
+        self.kind(name)
+        return render_definition(name, self._definition_text, self._nested_exists)
+
+    def _nested_exists(self, name: str) -> bool:
+        """Tell whether a nested type a definition names is known."""
+        return name in self._rb.fielddefs
+
+    def _definition_text(self, name: str) -> str:
+        """Return the source text of a type, or text written from its fields when none exists."""
+        if name in self._texts:
+            return self._texts[name]
+        consts, fields = self._rb.fielddefs[name]
+        package = split_name(name).package
+        lines = [f"{ctype} {cname}={_literal(value)}" for cname, ctype, value in consts]
+        defaults = self._defaults.get(name, {})
+        for fname, desc in fields:
+            if fname == hashing.EMPTY_MEMBER[0]:
+                continue
+            line = f"{_type_spelling(desc, package)} {fname}"
+            if fname in defaults:
+                line += f" {_literal(defaults[fname])}"
+            lines.append(line)
+        return "\n".join(lines) + "\n"
+
+    # -- instances --------------------------------------------------------------------------
+
+    def _default_value(self, desc: Any) -> Any:
+        """Return a fresh default value for a field descriptor."""
+        node = desc[0]
+        if node == Nodetype.BASE:
+            return _base_default(desc[1][0])
+        if node == Nodetype.NAME:
+            return self.new(desc[1])
+        (inner_node, inner), size = desc[1]
+        if inner_node == Nodetype.BASE and inner[0] in NUMPY_DTYPES:
+            dtype = NUMPY_DTYPES[inner[0]]
+            return np.zeros(size, dtype) if node == Nodetype.ARRAY else np.empty(0, dtype)
+        if node == Nodetype.SEQUENCE:
+            return []
+        if inner_node == Nodetype.BASE:
+            return [_base_default(inner[0]) for _ in range(size)]
+        return [self.new(inner) for _ in range(size)]
+
+    def new(self, name: str, /, **fields: Any) -> Any:
+        """Return a message of type ``name`` with ROS defaults, then ``fields`` set on it.
+
+        Defaults are 0, 0.0, False, '', empty sequences, nested defaults, zero-filled fixed
+        arrays and any default the definition writes (``Quaternion.w`` is 1.0). Numeric
+        array values given as lists become numpy arrays.
+        """
+        name = self._message_name(name)
+        cls = self._rb.types[name]
+        written = self._defaults.get(name, {})
+        values: dict[str, Any] = {}
+        for fname, desc in self._raw_fields(name):
+            key = normalize_fieldname(fname)
+            if fname in written:
+                values[key] = _written_default(desc, written[fname])
+            else:
+                values[key] = self._default_value(desc)
+        for key, value in fields.items():
+            if key not in values or key == hashing.EMPTY_MEMBER[0]:
+                valid = ", ".join(k for k in values if k != hashing.EMPTY_MEMBER[0]) or "none"
+                raise FieldError(key, name, f"no such field; valid fields: {valid}")
+            values[key] = value
+        for fname, desc in self._raw_fields(name):
+            key = normalize_fieldname(fname)
+            if key in fields:
+                values[key] = _convert_array(desc, values[key])
+        return cls(**values)
+
+    # -- CDR --------------------------------------------------------------------------------
+
+    def serialize(self, msg: Any, name: str) -> bytes:
+        """Return ``msg`` as CDR little endian with its 4-byte header, the bytes rmw sends."""
+        try:
+            return bytes(self._rb.serialize_cdr(msg, name, little_endian=True))
+        except Exception as exc:  # noqa: BLE001 - any failure becomes one clear error below
+            failure = exc
+        if name not in self._kinds:
+            raise self._unknown(name)
+        self._message_name(name)
+        declared = getattr(msg, "__msgtype__", None)
+        if declared != name:
+            raise SerializationError(
+                f"cannot serialise a {declared or type(msg).__name__} as {name}; "
+                f"build it with store.new({name!r})"
+            )
+        # Lists where numpy arrays belong are the usual cause; repair a copy and retry.
+        repaired = self._repaired(msg, name, "")
+        try:
+            return bytes(self._rb.serialize_cdr(repaired, name, little_endian=True))
+        except Exception as exc:  # noqa: BLE001
+            raise SerializationError(f"cannot serialise {name}: {exc}") from failure
+
+    def _repaired(self, msg: Any, name: str, path: str) -> Any:
+        """Return a copy of ``msg`` with list values of numeric arrays turned into numpy."""
+        values = {}
+        for fname, desc in self._raw_fields(name):
+            key = normalize_fieldname(fname)
+            where = f"{path}.{fname}" if path else fname
+            if not hasattr(msg, key):
+                raise SerializationError(f"field {where!r} of {name} is missing")
+            value = getattr(msg, key)
+            node = desc[0]
+            if node == Nodetype.NAME:
+                value = self._repaired(value, desc[1], where)
+            elif node in (Nodetype.ARRAY, Nodetype.SEQUENCE):
+                (inner_node, inner), _ = desc[1]
+                if inner_node == Nodetype.NAME:
+                    value = [self._repaired(v, inner, f"{where}[{i}]") for i, v in enumerate(value)]
+                else:
+                    try:
+                        value = _convert_array(desc, value)
+                    except (TypeError, ValueError) as exc:
+                        raise SerializationError(f"field {where!r} of {name}: {exc}") from exc
+            values[key] = value
+        return self._rb.types[name](**values)
+
+    def deserialize(self, data: bytes | bytearray | memoryview, name: str) -> Any:
+        """Return the message a CDR payload (with its 4-byte header) holds.
+
+        Raises DeserializationError for a payload that is truncated, too long or not CDR.
+        """
+        try:
+            msgdef = self._rb.get_msgdef(name)
+        except KeyError:
+            raise self._unknown(name) from None
+        view = memoryview(data)
+        header = bytes(view[:2])
+        if len(view) < 4 or header not in (_HEADER_LE, _HEADER_BE):
+            raise DeserializationError(
+                f"{name}: payload of {len(view)} bytes does not start with a CDR header "
+                f"(00 01 00 00 little endian or 00 00 00 00 big endian)"
+            )
+        read = msgdef.deserialize_cdr_le if header == _HEADER_LE else msgdef.deserialize_cdr_be
+        body = view[4:]
+        try:
+            message, end = read(body, 0, msgdef.cls, self._rb)
+        except Exception as exc:  # noqa: BLE001 - garbage can fail in many ways; report one
+            raise DeserializationError(
+                f"{name}: cannot read {len(view)}-byte payload: {exc}"
+            ) from exc
+        if end > len(body):
+            raise DeserializationError(
+                f"{name}: payload is truncated: {len(view)} bytes, needs {end + 4}"
+            )
+        if len(body) - end > _MAX_TRAILING_PADDING:
+            raise DeserializationError(
+                f"{name}: {len(body) - end} bytes left over after the message "
+                f"({len(view)}-byte payload); is it another type?"
+            )
+        return message
+
+
+def _convert_array(desc: Any, value: Any) -> Any:
+    """Return ``value`` as a numpy array when ``desc`` is a numeric array or sequence."""
+    if desc[0] not in (Nodetype.ARRAY, Nodetype.SEQUENCE):
+        return value
+    (inner_node, inner), size = desc[1]
+    if inner_node != Nodetype.BASE or inner[0] not in NUMPY_DTYPES:
+        return value
+    dtype = NUMPY_DTYPES[inner[0]]
+    if isinstance(value, np.ndarray) and value.dtype == dtype:
+        array = value
+    else:
+        array = np.asarray(value, dtype=dtype)
+    if array.ndim != 1:
+        raise ValueError(f"expected a flat sequence of {inner[0]}, got shape {array.shape}")
+    if desc[0] == Nodetype.ARRAY and len(array) != size:
+        raise ValueError(f"expected exactly {size} values, got {len(array)}")
+    if desc[0] == Nodetype.SEQUENCE and size and len(array) > size:
+        raise ValueError(f"expected at most {size} values, got {len(array)}")
+    return array
+
+
+def _written_default(desc: Any, value: Any) -> Any:
+    """Return a default as written in a definition, in the field's Python type."""
+    if desc[0] == Nodetype.BASE and desc[1][0].startswith("float"):
+        return float(value)
+    if desc[0] == Nodetype.BASE or desc[0] == Nodetype.NAME:
+        return value
+    return _convert_array(desc, list(value))
+
+
+def _literal(value: Any) -> str:
+    """Return a constant or default value spelt as in a .msg file."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, list | tuple | np.ndarray):
+        return "[" + ", ".join(_literal(v) for v in value) + "]"
+    return str(value)
+
+
+def _type_spelling(desc: Any, package: str) -> str:
+    """Return a field type spelt as in a .msg file of ``package``."""
+    node = desc[0]
+    suffix = ""
+    inner = desc
+    if node in (Nodetype.ARRAY, Nodetype.SEQUENCE):
+        inner, size = desc[1]
+        if node == Nodetype.ARRAY:
+            suffix = f"[{size}]"
+        else:
+            suffix = f"[<={size}]" if size else "[]"
+    if inner[0] == Nodetype.NAME:
+        pkg, _, base = split_name(inner[1])
+        spelt = base if pkg == package else f"{pkg}/{base}"
+    else:
+        base, bound = inner[1]
+        spelt = f"{base}<={bound}" if bound else base
+    return spelt + suffix
+
+
+@functools.lru_cache(maxsize=1)
+def default_store() -> TypeStore:
+    """Return the process-wide store of bundled interfaces, built on first use."""
+    return TypeStore()

@@ -1,0 +1,407 @@
+"""The type store: names, kinds, hashes, wire names, defaults and definitions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ar4sim.msgs import (
+    ActionType,
+    FieldError,
+    MessageError,
+    ServiceType,
+    TypeStore,
+    UnknownTypeError,
+    default_store,
+)
+
+
+@pytest.fixture(scope="module")
+def store() -> TypeStore:
+    return default_store()
+
+
+# Hashes a ROS 2 Jazzy build reports for these types (rmw_zenoh design.md and rcl constants).
+KNOWN_HASHES = {
+    "std_msgs/msg/String": (
+        "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
+    ),
+    "example_interfaces/srv/AddTwoInts": (
+        "RIHS01_e118de6bf5eeb66a2491b5bda11202e7b68f198d6f67922cf30364858239c81a"
+    ),
+    "example_interfaces/action/Fibonacci_SendGoal": (
+        "RIHS01_d1a57fb2a4afe8c21e34fb10db206f16ce6729b28531141472df92277c55b557"
+    ),
+    "example_interfaces/action/Fibonacci_GetResult": (
+        "RIHS01_1b0de0d5d29dc955d92f546706568428632771db13ec84c15ec1c1a59f424a57"
+    ),
+    "example_interfaces/action/Fibonacci_FeedbackMessage": (
+        "RIHS01_c1de71afd52e49a89c53d8262366884185bc0a02f78ce051c4e46b0a7fe59bb2"
+    ),
+    "action_msgs/msg/GoalStatusArray": (
+        "RIHS01_6c1684b00f177d37438febe6e709fc4e2b0d4248dca4854946f9ed8b30cda83e"
+    ),
+    "action_msgs/srv/CancelGoal": (
+        "RIHS01_573d8b0a534451d7bc2ac8c5ffde8ac14b8593b7001175d0cd6516dcbeb8689a"
+    ),
+    "service_msgs/msg/ServiceEventInfo": (
+        "RIHS01_41bcbbe07a75c9b52bc96bfd5c24d7f0fc0a08c0cb7921b3373c5732345a6f45"
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(KNOWN_HASHES))
+def test_type_hash_matches_ros(store: TypeStore, name: str) -> None:
+    assert store.type_hash(name) == KNOWN_HASHES[name]
+
+
+def test_descriptors_carry_the_wire_hashes(store: TypeStore) -> None:
+    srv = store.service("example_interfaces/srv/AddTwoInts")
+    assert isinstance(srv, ServiceType)
+    assert srv.type_hash == KNOWN_HASHES["example_interfaces/srv/AddTwoInts"]
+    assert srv.dds_type_name == "example_interfaces::srv::dds_::AddTwoInts_"
+    assert srv.request == "example_interfaces/srv/AddTwoInts_Request"
+    assert srv.response == "example_interfaces/srv/AddTwoInts_Response"
+    assert srv.request_class is store.message(srv.request)
+
+    act = store.action("example_interfaces/action/Fibonacci")
+    assert isinstance(act, ActionType)
+    assert act.send_goal.type_hash == KNOWN_HASHES["example_interfaces/action/Fibonacci_SendGoal"]
+    assert act.get_result.type_hash == KNOWN_HASHES["example_interfaces/action/Fibonacci_GetResult"]
+    assert (
+        act.feedback_message_hash
+        == KNOWN_HASHES["example_interfaces/action/Fibonacci_FeedbackMessage"]
+    )
+    assert act.send_goal.dds_type_name == "example_interfaces::action::dds_::Fibonacci_SendGoal_"
+    assert act.get_result.dds_type_name == "example_interfaces::action::dds_::Fibonacci_GetResult_"
+    assert act.feedback_message_dds_type_name == (
+        "example_interfaces::action::dds_::Fibonacci_FeedbackMessage_"
+    )
+    assert act.cancel_goal.type_hash == KNOWN_HASHES["action_msgs/srv/CancelGoal"]
+    assert act.cancel_goal.dds_type_name == "action_msgs::srv::dds_::CancelGoal_"
+    assert act.status_hash == KNOWN_HASHES["action_msgs/msg/GoalStatusArray"]
+    assert act.status_dds_type_name == "action_msgs::msg::dds_::GoalStatusArray_"
+
+
+def test_every_type_has_a_distinct_well_formed_hash(store: TypeStore) -> None:
+    hashes = {}
+    for name in store.names():
+        value = store.type_hash(name)
+        assert value.startswith("RIHS01_") and len(value) == 7 + 64
+        int(value[7:], 16)
+        hashes[value] = name
+    assert len(hashes) == len(store.names())
+
+
+def test_action_layouts_follow_rosidl(store: TypeStore) -> None:
+    act = store.action("control_msgs/action/FollowJointTrajectory")
+    fields = dict(store.fields(act.send_goal.request))
+    assert list(fields) == ["goal_id", "goal"]
+    assert list(dict(store.fields(act.send_goal.response))) == ["accepted", "stamp"]
+    assert list(dict(store.fields(act.get_result.request))) == ["goal_id"]
+    assert list(dict(store.fields(act.get_result.response))) == ["status", "result"]
+    assert list(dict(store.fields(act.feedback_message))) == ["goal_id", "feedback"]
+    request = store.new(act.send_goal.request)
+    assert request.goal_id.__msgtype__ == "unique_identifier_msgs/msg/UUID"
+    assert request.goal.__msgtype__ == act.goal
+    assert store.constants(act.result)["PATH_TOLERANCE_VIOLATED"] == -4
+
+
+def test_service_types_are_registered_under_their_own_names(store: TypeStore) -> None:
+    # rosbags alone would file these under pkg/srv/msg/...
+    for name in store.names("srv"):
+        srv = store.service(name)
+        assert store.message(srv.request).__msgtype__ == f"{name}_Request"
+        assert store.message(srv.response).__msgtype__ == f"{name}_Response"
+        assert store.kind(srv.request) == "msg"
+    everything = store.names(derived=True)
+    assert "std_srvs/srv/Trigger_Request" in everything
+    assert "std_srvs/srv/Trigger_Request" in store.names("msg", derived=True)
+    assert "example_interfaces/action/Fibonacci_SendGoal" in store.names("srv", derived=True)
+    assert not [n for n in everything if "/srv/msg/" in n or "/action/msg/" in n]
+
+
+def test_required_interfaces_are_present(store: TypeStore) -> None:
+    wanted = {
+        "action": [
+            "control_msgs/action/FollowJointTrajectory",
+            "control_msgs/action/GripperCommand",
+            "control_msgs/action/ParallelGripperCommand",
+            "example_interfaces/action/Fibonacci",
+        ],
+        "msg": [
+            "control_msgs/msg/GripperCommand",
+            "control_msgs/msg/JointTrajectoryControllerState",
+            "control_msgs/msg/JointTolerance",
+            "control_msgs/msg/JointComponentTolerance",
+            "control_msgs/msg/DynamicJointState",
+            "control_msgs/msg/InterfaceValue",
+            "control_msgs/msg/SpeedScalingFactor",
+            "control_msgs/msg/JointJog",
+            "controller_manager_msgs/msg/ControllerState",
+            "controller_manager_msgs/msg/ChainConnection",
+            "controller_manager_msgs/msg/HardwareComponentState",
+            "controller_manager_msgs/msg/HardwareInterface",
+            "controller_manager_msgs/msg/ControllerManagerActivity",
+            "controller_manager_msgs/msg/NamedLifecycleState",
+            "moveit_msgs/msg/ServoStatus",
+            "service_msgs/msg/ServiceEventInfo",
+        ],
+        "srv": [
+            "control_msgs/srv/QueryTrajectoryState",
+            *(
+                f"controller_manager_msgs/srv/{n}"
+                for n in (
+                    "ListControllers",
+                    "ListControllerTypes",
+                    "SwitchController",
+                    "LoadController",
+                    "ConfigureController",
+                    "UnloadController",
+                    "ListHardwareInterfaces",
+                    "ListHardwareComponents",
+                    "SetHardwareComponentState",
+                )
+            ),
+            "std_srvs/srv/SetBool",
+            "std_srvs/srv/Trigger",
+            "std_srvs/srv/Empty",
+            *(
+                f"rcl_interfaces/srv/{n}"
+                for n in (
+                    "ListParameters",
+                    "GetParameters",
+                    "SetParameters",
+                    "SetParametersAtomically",
+                    "DescribeParameters",
+                    "GetParameterTypes",
+                )
+            ),
+            "action_msgs/srv/CancelGoal",
+            "moveit_msgs/srv/ServoCommandType",
+            "example_interfaces/srv/AddTwoInts",
+        ],
+    }
+    for kind, names in wanted.items():
+        listed = store.names(kind)
+        for name in names:
+            assert name in listed, name
+            assert store.kind(name) == kind
+
+
+def test_field_lists_match_jazzy(store: TypeStore) -> None:
+    assert [f for f, _ in store.fields("controller_manager_msgs/msg/ControllerState")] == [
+        "name",
+        "state",
+        "type",
+        "is_async",
+        "update_rate",
+        "claimed_interfaces",
+        "required_command_interfaces",
+        "required_state_interfaces",
+        "is_chainable",
+        "is_chained",
+        "exported_state_interfaces",
+        "reference_interfaces",
+        "chain_connections",
+    ]
+    switch = store.service("controller_manager_msgs/srv/SwitchController")
+    assert [f for f, _ in store.fields(switch.request)] == [
+        "activate_controllers",
+        "deactivate_controllers",
+        "strictness",
+        "activate_asap",
+        "timeout",
+    ]
+    assert store.constants(switch.request) == {
+        "BEST_EFFORT": 1,
+        "STRICT": 2,
+        "AUTO": 3,
+        "FORCE_AUTO": 4,
+    }
+    assert [f for f, _ in store.fields("control_msgs/action/FollowJointTrajectory_Goal")] == [
+        "trajectory",
+        "multi_dof_trajectory",
+        "path_tolerance",
+        "component_path_tolerance",
+        "goal_tolerance",
+        "component_goal_tolerance",
+        "goal_time_tolerance",
+    ]
+
+
+def test_dds_type_names(store: TypeStore) -> None:
+    assert store.dds_type_name("std_msgs/msg/String") == "std_msgs::msg::dds_::String_"
+    assert store.dds_type_name("std_srvs/srv/Trigger") == "std_srvs::srv::dds_::Trigger_"
+    assert (
+        store.dds_type_name("control_msgs/action/FollowJointTrajectory_FeedbackMessage")
+        == "control_msgs::action::dds_::FollowJointTrajectory_FeedbackMessage_"
+    )
+    with pytest.raises(UnknownTypeError):
+        store.dds_type_name("std_msgs/msg/Nope")
+
+
+def test_resolve_name_accepts_the_cli_shorthand(store: TypeStore) -> None:
+    assert store.resolve_name("std_msgs/String") == "std_msgs/msg/String"
+    assert store.resolve_name("std_srvs/Trigger") == "std_srvs/srv/Trigger"
+    assert store.resolve_name("example_interfaces/Fibonacci") == (
+        "example_interfaces/action/Fibonacci"
+    )
+    assert store.resolve_name("std_msgs/msg/String") == "std_msgs/msg/String"
+
+
+@pytest.mark.parametrize(
+    ("name", "suggested"),
+    [
+        ("std_msgs/msg/Strng", "std_msgs/msg/String"),
+        ("std_msg/msg/String", "std_msgs/msg/String"),
+        ("sensor_msgs/JointStat", "sensor_msgs/msg/JointState"),
+        ("control_msgs/msg/FollowJointTrajectory", "control_msgs/action/FollowJointTrajectory"),
+    ],
+)
+def test_unknown_names_suggest_close_ones(store: TypeStore, name: str, suggested: str) -> None:
+    with pytest.raises(UnknownTypeError) as err:
+        store.resolve_name(name)
+    assert suggested in err.value.suggestions
+    assert name in str(err.value) and suggested in str(err.value)
+    assert isinstance(err.value, MessageError)
+
+
+def test_every_lookup_rejects_unknown_names(store: TypeStore) -> None:
+    bad = "nothing/msg/Here"
+    for call in (
+        store.message,
+        store.new,
+        store.kind,
+        store.type_hash,
+        store.service,
+        store.action,
+        store.definition,
+        store.constants,
+        store.fields,
+    ):
+        with pytest.raises(UnknownTypeError, match="nothing/msg/Here"):
+            call(bad)
+    with pytest.raises(UnknownTypeError, match="service"):
+        store.message("std_srvs/srv/Trigger")
+    with pytest.raises(UnknownTypeError, match="not a service"):
+        store.service("std_msgs/msg/String")
+    with pytest.raises(ValueError, match="msg, srv, action"):
+        store.names("topic")
+
+
+def test_new_fills_ros_defaults(store: TypeStore) -> None:
+    pose = store.new("geometry_msgs/msg/PoseStamped")
+    assert pose.header.stamp.sec == 0 and pose.header.stamp.nanosec == 0
+    assert pose.header.frame_id == ""
+    assert (pose.pose.orientation.x, pose.pose.orientation.w) == (0.0, 1.0)
+    assert isinstance(pose.pose.orientation.w, float)
+
+    info = store.new("service_msgs/msg/ServiceEventInfo")
+    assert info.client_gid.dtype == np.uint8 and info.client_gid.tolist() == [0] * 16
+
+    js = store.new("sensor_msgs/msg/JointState")
+    assert js.name == [] and js.position.dtype == np.float64 and len(js.position) == 0
+
+    state = store.new("controller_manager_msgs/msg/ControllerState")
+    assert (state.update_rate, state.is_async, state.chain_connections) == (0, False, [])
+
+    # Each call gives fresh containers.
+    first, second = store.new("sensor_msgs/msg/JointState"), store.new("sensor_msgs/msg/JointState")
+    first.name.append("x")
+    assert second.name == []
+
+
+def test_new_sets_fields_and_rejects_unknown_ones(store: TypeStore) -> None:
+    js = store.new("sensor_msgs/msg/JointState", name=["j1"], position=[0.5])
+    assert js.name == ["j1"]
+    assert js.position.dtype == np.float64 and js.position.tolist() == [0.5]
+    with pytest.raises(FieldError, match="no such field; valid fields: header, name"):
+        store.new("sensor_msgs/msg/JointState", names=["j1"])
+
+
+def test_names_lists_interfaces_not_derived_types(store: TypeStore) -> None:
+    names = store.names()
+    assert "std_msgs/msg/String" in names
+    assert "control_msgs/action/FollowJointTrajectory" in names
+    assert "control_msgs/action/FollowJointTrajectory_Goal" not in names
+    assert "control_msgs/action/FollowJointTrajectory_Goal" in store
+    assert list(names) == sorted(names)
+    assert set(store.names("msg")) | set(store.names("srv")) | set(store.names("action")) == set(
+        names
+    )
+
+
+def test_default_store_is_built_once(store: TypeStore) -> None:
+    assert default_store() is store
+
+
+def test_definition_prints_like_ros2_interface_show(store: TypeStore) -> None:
+    text = store.definition("geometry_msgs/msg/PoseStamped")
+    assert text.splitlines()[:8] == [
+        "std_msgs/Header header",
+        "\tbuiltin_interfaces/Time stamp",
+        "\t\tint32 sec",
+        "\t\tuint32 nanosec",
+        "\tstring frame_id",
+        "Pose pose",
+        "\tPoint position",
+        "\t\tfloat64 x",
+    ]
+    assert "\t\tfloat64 w 1" in text.splitlines()
+
+    goal = store.definition("control_msgs/action/FollowJointTrajectory")
+    lines = goal.splitlines()
+    assert lines.count("---") == 2
+    # Top-level comments stay; nested types follow their field without comments.
+    assert lines[0].startswith("#")
+    index = lines.index("JointTolerance[] path_tolerance")
+    assert lines[index + 1 : index + 5] == [
+        "\tstring name",
+        "\tfloat64 position",
+        "\tfloat64 velocity",
+        "\tfloat64 acceleration",
+    ]
+    assert "int32 PATH_TOLERANCE_VIOLATED = -4" in lines
+
+    trigger = store.definition("std_srvs/srv/Trigger")
+    assert trigger.splitlines()[0] == "---"
+
+
+def test_extra_interface_folders_are_registered(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    folder = tmp_path / "my_msgs" / "msg"
+    folder.mkdir(parents=True)
+    (folder / "Reading.msg").write_text("# A reading.\nfloat64 value 2.5\nstring unit\n")
+    srv = tmp_path / "my_msgs" / "srv"
+    srv.mkdir()
+    (srv / "Ask.srv").write_text("Reading question\n---\nbool ok\n")
+    extended = TypeStore(extra_dirs=[tmp_path])
+    assert extended.new("my_msgs/msg/Reading").value == 2.5
+    ask = extended.service("my_msgs/srv/Ask")
+    assert extended.new(ask.request).question.__msgtype__ == "my_msgs/msg/Reading"
+    assert extended.definition("my_msgs/srv/Ask").splitlines() == [
+        "Reading question",
+        "\tfloat64 value 2.5",
+        "\tstring unit",
+        "---",
+        "bool ok",
+    ]
+
+
+def test_bad_definition_files_fail_with_the_file_named(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from ar4sim.msgs import DefinitionError
+
+    folder = tmp_path / "bad_msgs" / "srv"
+    folder.mkdir(parents=True)
+    (folder / "Broken.srv").write_text("int32 a\n")
+    with pytest.raises(DefinitionError, match=r"Broken\.srv.*2 section"):
+        TypeStore(extra_dirs=[tmp_path])
+    (folder / "Broken.srv").write_text("int32 a b c d\n---\n")
+    with pytest.raises(DefinitionError, match=r"Broken\.srv.*expected int32"):
+        TypeStore(extra_dirs=[tmp_path])
+    (folder / "Broken.srv").write_text("uint8 level 300\n---\n")
+    with pytest.raises(DefinitionError, match=r"300 is out of range for uint8"):
+        TypeStore(extra_dirs=[tmp_path])
+    (folder / "Broken.srv").write_text("std_msgs/Nope thing\n---\n")
+    with pytest.raises(DefinitionError, match=r"Broken\.srv: field 'thing' .*'std_msgs/msg/Nope'"):
+        TypeStore(extra_dirs=[tmp_path])
