@@ -1,0 +1,120 @@
+"""The transforms robot_state_publisher sends: one per joint, parent link → child link.
+
+Fixed joints give static transforms (their origin); moving joints give origin ∘ motion at the
+joint's value. Mimic joints take multiplier · source + offset unless their value is given.
+Quaternions here are in ROS order (x, y, z, w).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from ar4sim.description.kinematics import joint_motion, origin_transform
+from ar4sim.description.urdf import Joint, UrdfModel
+from ar4sim.sim.pose import quat_from_matrix
+
+# Joints whose motion robot_state_publisher cannot express from one value.
+_SKIPPED_TYPES = ("floating", "planar")
+
+
+@dataclass(frozen=True)
+class Transform:
+    """`child` frame in `parent` frame: translation (m) and rotation quaternion (x, y, z, w)."""
+
+    parent: str
+    child: str
+    translation: tuple[float, float, float]
+    rotation: tuple[float, float, float, float]
+
+
+def _transform(parent: str, child: str, matrix: np.ndarray) -> Transform:
+    w, x, y, z = quat_from_matrix(matrix[:3, :3])
+    t = matrix[:3, 3]
+    return Transform(
+        parent, child, (float(t[0]), float(t[1]), float(t[2])),
+        (float(x), float(y), float(z), float(w)),
+    )
+
+
+class JointTransforms:
+    """Computes the transforms of one URDF model, with `frame_prefix` on every frame id."""
+
+    def __init__(self, model: UrdfModel, frame_prefix: str = "") -> None:
+        self.model = model
+        self.frame_prefix = frame_prefix
+        self._origins = {name: origin_transform(j.origin) for name, j in model.joints.items()}
+        self.moving: dict[str, Joint] = {
+            name: j for name, j in model.joints.items() if j.moves
+        }
+        self.mimics: dict[str, Joint] = {
+            name: j for name, j in self.moving.items() if j.mimic is not None
+        }
+
+    def static_transforms(self) -> list[Transform]:
+        """Return the transform of every fixed joint, in document order."""
+        return [
+            _transform(self.frame_prefix + j.parent, self.frame_prefix + j.child,
+                       self._origins[name])
+            for name, j in self.model.joints.items()
+            if j.type == "fixed"
+        ]
+
+    def values_with_mimics(self, positions: Mapping[str, float]) -> dict[str, float]:
+        """Return `positions` plus each mimic joint whose source is given (given values win)."""
+        values = dict(positions)
+        for name, joint in self.mimics.items():
+            assert joint.mimic is not None
+            if name not in values and joint.mimic.joint in values:
+                source = values[joint.mimic.joint]
+                values[name] = joint.mimic.multiplier * source + joint.mimic.offset
+        return values
+
+    def moving_transforms(self, positions: Mapping[str, float]) -> list[Transform]:
+        """Return one transform per moving joint that has a value (unknown names are ignored)."""
+        out: list[Transform] = []
+        for name, value in self.values_with_mimics(positions).items():
+            joint = self.moving.get(name)
+            if joint is None or joint.type in _SKIPPED_TYPES or not math.isfinite(value):
+                continue
+            matrix = self._origins[name] @ joint_motion(joint, value)
+            out.append(
+                _transform(self.frame_prefix + joint.parent, self.frame_prefix + joint.child,
+                           matrix)
+            )
+        return out
+
+
+class PublishRateLimit:
+    """robot_state_publisher's rate limit, by the stamps of the joint states, not a timer.
+
+    A message is published when its stamp is at least floor(1000 / publish_frequency) ms after
+    the oldest last-publish stamp among its joints (0 for joints never seen), or always with
+    `ignore_timestamp`. Zero stamps therefore never publish unless `ignore_timestamp` is set.
+    """
+
+    def __init__(self, publish_frequency_hz: float, ignore_timestamp: bool = False) -> None:
+        self.ignore_timestamp = ignore_timestamp
+        self.interval_ns = (
+            int(math.floor(1000.0 / publish_frequency_hz)) * 1_000_000
+            if publish_frequency_hz > 0 else 0
+        )
+        self._last: dict[str, int] = {}
+
+    def accept(self, names: list[str], stamp_ns: int) -> bool:
+        """Return whether a message with these joints and stamp is published (and record it)."""
+        oldest = min((self._last.get(n, 0) for n in names), default=0)
+        if not self.ignore_timestamp and stamp_ns < oldest + self.interval_ns:
+            return False
+        if not self.ignore_timestamp and stamp_ns == 0:
+            return False
+        for n in names:
+            self._last[n] = stamp_ns
+        return True
+
+    def clear(self) -> None:
+        """Forget the history (the node's clock jumped backwards)."""
+        self._last.clear()
