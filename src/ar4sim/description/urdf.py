@@ -374,8 +374,8 @@ def _link(element: XmlElement, materials: dict[str, tuple[float, float, float, f
         rgba = _rgba(material)
         if rgba is None and material is not None:
             rgba = materials.get(material.get("name", "") or "")
-        name = v.get("name", "") or ""
-        visuals.append(Shape(_origin(v.find("origin")), _geometry(v), rgba, name))
+        shape_name = v.get("name", "") or ""
+        visuals.append(Shape(_origin(v.find("origin")), _geometry(v), rgba, shape_name))
     collisions = [
         Shape(_origin(c.find("origin")), _geometry(c), None, c.get("name", "") or "")
         for c in element.findall("collision")
