@@ -1,0 +1,1 @@
+"""Joint trajectories: points, spline sampling, tolerances, validation (seconds, SI units)."""
