@@ -697,7 +697,8 @@ def _python_value(kind: ParameterType, raw: Any) -> Any:
     if kind is ParameterType.STRING:
         return str(raw)
     if kind is ParameterType.BYTE_ARRAY:
-        return [bytes([int(b)]) if not isinstance(b, bytes) else b for b in raw]
+        # byte[] may come back signed; a ROS byte is one octet whatever the sign.
+        return [b if isinstance(b, bytes) else bytes([int(b) & 0xFF]) for b in raw]
     element = _ELEMENT_CLASS[kind]
     return [element(v) for v in raw]
 
