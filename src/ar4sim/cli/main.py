@@ -12,7 +12,7 @@ import importlib
 import sys
 
 # Verb modules, in the order `--help` lists them. Add a verb by adding its module here.
-VERBS: tuple[str, ...] = ("interface",)
+VERBS: tuple[str, ...] = ("topic", "service", "action", "node", "param", "interface", "pkg")
 
 
 def build_parser() -> argparse.ArgumentParser:
