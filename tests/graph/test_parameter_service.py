@@ -1,0 +1,192 @@
+"""Parameter services: rcl_interfaces requests in, responses out (through CDR), events published."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from ar4sim.graph.parameter_service import (
+    PARAMETER_EVENTS_TOPIC,
+    SERVICE_TYPES,
+    ParameterEventPublisher,
+    ParameterHandlers,
+)
+from ar4sim.graph.parameters import (
+    IntegerRange,
+    Parameter,
+    ParameterDescriptor,
+    ParameterStore,
+    SetResult,
+    descriptor_from_msg,
+    parameter_from_fields,
+    parameter_from_msg,
+    parameter_to_msg,
+)
+from ar4sim.msgs import default_store
+
+
+@pytest.fixture
+def messages() -> Any:
+    return default_store()
+
+
+@pytest.fixture
+def store() -> ParameterStore:
+    parameters = ParameterStore({"update_rate": 200}, where="/left/controller_manager")
+    parameters.declare("update_rate", 100, ParameterDescriptor(read_only=True))
+    parameters.declare("use_sim_time", False)
+    parameters.declare("jtc.type", "joint_trajectory_controller/JointTrajectoryController")
+    parameters.declare("gain", 5, ParameterDescriptor(integer_range=IntegerRange(0, 10)))
+    return parameters
+
+
+def call(messages: Any, handlers: ParameterHandlers, service: str, **fields: Any) -> Any:
+    """Send a request through CDR to a handler and bring the response back through CDR."""
+    srv = messages.service(SERVICE_TYPES[service])
+    request = messages.new(srv.request, **fields)
+    request = messages.deserialize(messages.serialize(request, srv.request), srv.request)
+    response = getattr(handlers, service)(request, messages.new(srv.response))
+    return messages.deserialize(messages.serialize(response, srv.response), srv.response)
+
+
+def test_list_parameters(messages: Any, store: ParameterStore) -> None:
+    handlers = ParameterHandlers(store, messages)
+    everything = call(messages, handlers, "list_parameters", prefixes=[], depth=0)
+    assert list(everything.result.names) == ["update_rate", "use_sim_time", "jtc.type", "gain"]
+    assert list(everything.result.prefixes) == ["jtc"]
+    only_jtc = call(messages, handlers, "list_parameters", prefixes=["jtc"], depth=0)
+    assert list(only_jtc.result.names) == ["jtc.type"]
+
+
+def test_get_parameters_and_types(messages: Any, store: ParameterStore) -> None:
+    handlers = ParameterHandlers(store, messages)
+    got = call(messages, handlers, "get_parameters", names=["update_rate", "jtc.type"])
+    values = [parameter_from_fields("x", v).value for v in got.values]
+    assert values == [200, "joint_trajectory_controller/JointTrajectoryController"]
+    types = call(messages, handlers, "get_parameter_types", names=["use_sim_time", "gain"])
+    assert list(types.types) == [1, 2]
+    # rclpy answers nothing at all when one name is unknown.
+    assert list(call(messages, handlers, "get_parameters", names=["gain", "nope"]).values) == []
+    assert list(call(messages, handlers, "get_parameter_types", names=["nope"]).types) == []
+
+
+def test_describe_parameters(messages: Any, store: ParameterStore) -> None:
+    handlers = ParameterHandlers(store, messages)
+    described = call(messages, handlers, "describe_parameters", names=["update_rate", "gain"])
+    first, second = (descriptor_from_msg(d) for d in described.descriptors)
+    assert (first.name, first.read_only, first.type) == ("update_rate", True, 2)
+    assert second.integer_range == IntegerRange(0, 10)
+    assert list(call(messages, handlers, "describe_parameters", names=["x"]).descriptors) == []
+
+
+def test_set_parameters_one_by_one(messages: Any, store: ParameterStore) -> None:
+    handlers = ParameterHandlers(store, messages)
+    request = [
+        parameter_to_msg(messages, Parameter("gain", 7)),
+        parameter_to_msg(messages, Parameter("gain", 70)),
+        parameter_to_msg(messages, Parameter("update_rate", 5)),
+        parameter_to_msg(messages, Parameter("ghost", 1)),
+        parameter_to_msg(messages, Parameter("use_sim_time", "yes")),
+    ]
+    response = call(messages, handlers, "set_parameters", parameters=request)
+    results = [SetResult(bool(r.successful), str(r.reason)) for r in response.results]
+    assert results[0] == SetResult(True)
+    assert "out of range" in results[1].reason
+    assert results[2] == SetResult(False, "Trying to set a read-only parameter: update_rate.")
+    assert not results[3].successful and "'ghost' not declared" in results[3].reason
+    assert "expected 'BOOL' got 'STRING'" in results[4].reason
+    assert store.get("gain").value == 7
+
+
+def test_set_parameters_atomically(messages: Any, store: ParameterStore) -> None:
+    handlers = ParameterHandlers(store, messages)
+    batch = [
+        parameter_to_msg(messages, Parameter("gain", 3)),
+        parameter_to_msg(messages, Parameter("use_sim_time", 1)),
+    ]
+    response = call(messages, handlers, "set_parameters_atomically", parameters=batch)
+    assert not response.result.successful
+    assert store.get("gain").value == 5
+    batch = [
+        parameter_to_msg(messages, Parameter("gain", 3)),
+        parameter_to_msg(messages, Parameter("use_sim_time", True)),
+    ]
+    response = call(messages, handlers, "set_parameters_atomically", parameters=batch)
+    assert response.result.successful
+    assert (store.get("gain").value, store.get("use_sim_time").value) == (3, True)
+
+
+def test_bad_type_number_in_a_request_is_an_answer_not_a_crash(
+    messages: Any, store: ParameterStore
+) -> None:
+    handlers = ParameterHandlers(store, messages)
+    bogus = parameter_to_msg(messages, Parameter("gain", 1))
+    bogus.value.type = 42
+    response = call(messages, handlers, "set_parameters", parameters=[bogus])
+    assert not response.results[0].successful
+    assert "not a ParameterType" in response.results[0].reason
+
+
+class _Time:
+    def to_msg(self) -> Any:
+        return default_store().new("builtin_interfaces/msg/Time", sec=12, nanosec=5)
+
+
+class _Clock:
+    def now(self) -> _Time:
+        return _Time()
+
+
+class _Publisher:
+    def __init__(self) -> None:
+        self.sent: list[Any] = []
+
+    def publish(self, msg: Any) -> None:
+        self.sent.append(msg)
+
+
+class _RecordingNode:
+    """Just the node calls the event publisher makes; the real graph is tested in its own file."""
+
+    def __init__(self) -> None:
+        self.publishers: dict[str, tuple[str, _Publisher]] = {}
+
+    def get_fully_qualified_name(self) -> str:
+        return "/left/controller_manager"
+
+    def create_service(self, srv_type: str, name: str, callback: Any) -> Any:
+        raise AssertionError("the event publisher creates no service")
+
+    def create_publisher(self, msg_type: str, topic: str, qos: Any) -> _Publisher:
+        publisher = _Publisher()
+        self.publishers[topic] = (msg_type, publisher)
+        return publisher
+
+    def get_clock(self) -> _Clock:
+        return _Clock()
+
+
+def test_events_for_new_changed_and_deleted(messages: Any) -> None:
+    node = _RecordingNode()
+    store = ParameterStore()
+    ParameterEventPublisher(node, store, messages)
+    msg_type, publisher = node.publishers[PARAMETER_EVENTS_TOPIC]
+    assert msg_type == "rcl_interfaces/msg/ParameterEvent"
+    store.declare("rate", 10)
+    store.set([Parameter("rate", 20)])
+    store.declare("tmp")
+    store.set([Parameter("tmp", 1)])
+    store.set([Parameter("tmp")])
+    events = [
+        messages.deserialize(
+            messages.serialize(m, "rcl_interfaces/msg/ParameterEvent"),
+            "rcl_interfaces/msg/ParameterEvent",
+        )
+        for m in publisher.sent
+    ]
+    assert [e.node for e in events] == ["/left/controller_manager"] * 5
+    assert events[0].stamp.sec == 12
+    assert parameter_from_msg(events[0].new_parameters[0]) == Parameter("rate", 10)
+    assert parameter_from_msg(events[1].changed_parameters[0]) == Parameter("rate", 20)
+    assert parameter_from_msg(events[4].deleted_parameters[0]) == Parameter("tmp")
