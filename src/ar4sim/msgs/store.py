@@ -446,6 +446,7 @@ class TypeStore:
         try:
             msgdef = self._rb.get_msgdef(name)
         except KeyError:
+            self._message_name(name)
             raise self._unknown(name) from None
         view = memoryview(data)
         header = bytes(view[:2])
@@ -455,7 +456,9 @@ class TypeStore:
                 f"(00 01 00 00 little endian or 00 00 00 00 big endian)"
             )
         read = msgdef.deserialize_cdr_le if header == _HEADER_LE else msgdef.deserialize_cdr_be
-        body = view[4:]
+        # Numeric arrays come back as views of the buffer; a private copy makes them writable
+        # (as rclpy's are) without tying them to the caller's bytes.
+        body = memoryview(bytearray(view[4:]))
         try:
             message, end = read(body, 0, msgdef.cls, self._rb)
         except Exception as exc:  # noqa: BLE001 - garbage can fail in many ways; report one

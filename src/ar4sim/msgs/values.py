@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from typing import Any
 
 import numpy as np
@@ -22,6 +23,7 @@ INT_RANGES = {
     "uint64": (0, 2**64 - 1),
 }
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
+_EXPONENT_FLOAT = re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$")
 
 
 def describe(value: Any) -> str:
@@ -48,6 +50,10 @@ def base_value(value: Any, base: str, bound: int, path: str, owner: str) -> Any:
             raise FieldError(path, owner, f"expected bool (true or false), got {describe(value)}")
         return bool(value)
     if base.startswith("float"):
+        if isinstance(value, str) and _EXPONENT_FLOAT.match(value):
+            # YAML 1.1 (PyYAML) wants a dot in a float and reads 1e-3 as text; YAML 1.2 and
+            # ros2 topic pub take it as a number.
+            value = float(value)
         if isinstance(value, bool) or not isinstance(value, int | float | np.number):
             raise FieldError(path, owner, f"expected {base} (a number), got {describe(value)}")
         number = float(value)
