@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from ar4sim.graph.errors import GraphError
-from ar4sim.graph.names import RemapKind
+from ar4sim.graph.names import InvalidNameError, RemapKind
 from ar4sim.graph.ros_args import (
     ParameterRule,
     ParamsFileRule,
@@ -15,6 +15,7 @@ from ar4sim.graph.ros_args import (
     parameter_overrides,
     parse_ros_args,
     remove_ros_args,
+    resolve_node,
 )
 
 
@@ -204,3 +205,20 @@ def test_bad_params_file_error_names_file(tmp_path: Path) -> None:
     assert "sequence should be of same type" in str(caught.value)
     with pytest.raises(RosArgsError, match="cannot read the parameter file"):
         parse_ros_args(["--ros-args", "--params-file", str(tmp_path / "missing.yaml")])
+
+
+def test_resolve_node_like_rcl_node_init() -> None:
+    local = parse_ros_args(["--ros-args", "-r", "__ns:=/left", "-r", "/tf:=tf", "-r", "x:=a"])
+    global_args = parse_ros_args(["--ros-args", "-r", "__node:=rsp", "-r", "x:=b", "-r", "y:=c"])
+    node = resolve_node("robot_state_publisher", "", local, global_args)
+    assert (node.name, node.namespace) == ("rsp", "/left")
+    assert node.fully_qualified_name == "/left/rsp"
+    assert node.resolve_topic("/tf") == "/left/tf"
+    assert node.resolve_topic("x") == "/left/a"  # the node's own rule before the global one
+    assert node.resolve_topic("y") == "/left/c"
+    assert node.resolve_service("~/get_parameters") == "/left/rsp/get_parameters"
+    assert resolve_node("talker", "ns").namespace == "/ns"
+    with pytest.raises(InvalidNameError, match="node 'my-node'"):
+        resolve_node("my-node", "/")
+    with pytest.raises(InvalidNameError, match="in node '/left/rsp'"):
+        node.resolve_topic("bad topic")

@@ -17,9 +17,13 @@ from ar4sim.graph.names import (
     Lexeme,
     RemapKind,
     RemapRule,
+    fully_qualified_node_name,
     lex_rule,
+    normalize_namespace,
     remap_namespace,
     remap_node_name,
+    resolve_name,
+    validate_node_name,
 )
 from ar4sim.graph.param_files import (
     ParameterValueT,
@@ -137,6 +141,55 @@ class RosArgs:
     def parameter_overrides(self, fq_node_name: str) -> dict[str, Any]:
         """Return the parameter overrides these arguments give node ``fq_node_name``."""
         return parameters_for_node(self.parameter_sources(), fq_node_name)
+
+
+@dataclass(frozen=True)
+class NodeIdentity:
+    """A node's name and namespace after its remap rules, and the rules its names go through."""
+
+    name: str
+    namespace: str
+    remaps: tuple[RemapRule, ...]
+
+    @property
+    def fully_qualified_name(self) -> str:
+        """Return the node's fully qualified name, e.g. '/left/controller_manager'."""
+        return fully_qualified_node_name(self.namespace, self.name)
+
+    def resolve_topic(self, name: str) -> str:
+        """Return the fully qualified topic name this node uses for ``name``."""
+        return resolve_name(name, self.name, self.namespace, self.remaps, where=self.where)
+
+    def resolve_service(self, name: str) -> str:
+        """Return the fully qualified service name this node uses for ``name``."""
+        return resolve_name(
+            name, self.name, self.namespace, self.remaps, service=True, where=self.where
+        )
+
+    @property
+    def where(self) -> str:
+        """Return how errors name this node."""
+        return f"node '{self.fully_qualified_name}'"
+
+
+def resolve_node(
+    node_name: str,
+    namespace: str,
+    local: RosArgs | None = None,
+    global_args: RosArgs | None = None,
+) -> NodeIdentity:
+    """Return a node's identity as rcl_node_init makes it: validate, then remap name and namespace.
+
+    The node's own arguments (``local``) come before the context's (``global_args``); the
+    namespace rule sees the node's new name.
+    """
+    where = f"node '{node_name}'"
+    validate_node_name(node_name, where)
+    namespace = normalize_namespace(namespace, where)
+    rules = tuple((local.remaps if local else []) + (global_args.remaps if global_args else []))
+    name = remap_node_name(node_name, rules)
+    namespace = remap_namespace(namespace, name, rules)
+    return NodeIdentity(name, namespace, rules)
 
 
 def parameter_overrides(
