@@ -2,11 +2,14 @@
 
 They stand in for gz_ros2_control's GazeboSimSystem and the AR4 gripper's simulation system.
 
-Like Gazebo's joint velocity command, a commanded joint is driven at a velocity each physics step:
-the velocity command plus a correction towards the position command, clamped to the URDF velocity
-limit, and never past the position limits (the `min`/`max` params of the command interface, then
-the URDF limits). A mimic joint follows its source (multiplier · source + offset). An effort
-command is applied as a generalised force instead. This module and the World are the only code
+A joint with a MuJoCo servo in the robot's model (the description adds them) gets its position
+command (else its velocity command) as the servo's set-point. A joint without one is driven the
+way Gazebo's joint velocity command works: each physics step its velocity is set to the velocity
+command plus a correction towards the position command, clamped to the URDF velocity limit and
+never past the position limits. Position commands are clamped to the `min`/`max` params of the
+command interface and the URDF limits. A mimic joint follows its source (multiplier · source +
+offset), through the model's equality constraint where there is one. An effort command is
+applied as a generalised force. This module and the World are the only code
 that touches `MjData`; the components touch it only from inside the world's step.
 """
 
@@ -58,6 +61,10 @@ class _Joint:
     offset: float = 0.0
     qpos: int = -1
     dof: int = -1
+    # The joint's MuJoCo servo, where the robot's model has one (-1: driven by velocity).
+    actuator: int = -1
+    # A mimic joint held by an equality constraint of the model needs no driving.
+    constrained: bool = False
     # Command values copied at `write`, applied every physics step until the next write.
     position_target: float = math.nan
     velocity_target: float = math.nan
@@ -213,7 +220,14 @@ class MujocoSystem(HardwareComponent):
             if joint.mimic_of >= 0:
                 continue
             q = float(data.qpos[joint.qpos])
-            if not math.isnan(joint.effort_target):
+            if joint.actuator >= 0:
+                # The model's servo does the driving: position set-point, else velocity.
+                target = joint.position_target
+                if math.isnan(target):
+                    target = joint.velocity_target
+                if not math.isnan(target):
+                    data.ctrl[joint.actuator] = target
+            elif not math.isnan(joint.effort_target):
                 data.qfrc_applied[joint.dof] = joint.effort_target
             elif not math.isnan(joint.position_target):
                 feed = 0.0 if math.isnan(joint.velocity_target) else joint.velocity_target
@@ -222,7 +236,7 @@ class MujocoSystem(HardwareComponent):
                 self._drive(data, joint, q, joint.velocity_target, dt)
         # Mimic joints last, so that they follow the velocity their source got this step.
         for joint in self._joints:
-            if joint.mimic_of < 0:
+            if joint.mimic_of < 0 or joint.constrained:
                 continue
             source = self._joints[joint.mimic_of]
             q = float(data.qpos[joint.qpos])
@@ -260,6 +274,11 @@ class MujocoSystem(HardwareComponent):
                 return False
             joint.qpos = int(model.jnt_qposadr[jid])
             joint.dof = int(model.jnt_dofadr[jid])
+            full = self._prefix + joint.name
+            joint.actuator = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, full)
+            joint.constrained = joint.mimic_of >= 0 and (
+                mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, full + "/mimic") >= 0
+            )
         self._generation = world.generation
         return True
 

@@ -63,6 +63,8 @@ class ModelInfo:
     canonical_body: str
     T_canonical_model: Pose
     bodies: tuple[str, ...]
+    joint_prefix: str = ""
+    """Put in front of a joint's own name to get its MuJoCo name."""
 
 
 @dataclass
@@ -545,6 +547,7 @@ class _Loader:
             canonical_body=f"{model_name}::{first}",
             T_canonical_model=link_poses[first].inverse(),
             bodies=tuple(f"{model_name}::{n}" for n in link_els),
+            joint_prefix=f"{model_name}::",
         )
 
     def add_joint(

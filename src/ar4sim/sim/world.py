@@ -27,6 +27,18 @@ if TYPE_CHECKING:
 NS_PER_S = 1_000_000_000
 
 
+# What a spawn may add to the spec, undone when the spawn fails (excludes name bodies, so first).
+_SPEC_LISTS = ("excludes", "equalities", "actuators", "frames", "bodies", "meshes", "materials")
+
+
+def _elements(spec: mujoco.MjSpec, kind: str) -> list[object]:
+    if kind == "bodies":
+        return list(spec.worldbody.bodies)
+    if kind == "frames":
+        return list(spec.worldbody.frames)
+    return list(getattr(spec, kind))
+
+
 class HookStage(enum.Enum):
     """When a hook runs: before or after each physics step, or after a reset."""
 
@@ -298,19 +310,18 @@ class World:
         with self.lock:
             self._check_name(name)
             spec = self.sdf.spec
-            bodies_before = {id(b) for b in spec.worldbody.bodies}
-            meshes_before = {id(m) for m in spec.meshes}
+            # The wrappers are kept alive, so their ids cannot be reused by new elements.
+            kept = {kind: _elements(spec, kind) for kind in _SPEC_LISTS}
+            before = {kind: {id(e) for e in elements} for kind, elements in kept.items()}
             try:
                 info = build(spec)
                 model, data = spec.recompile(self._model, self._data)
             except (ValueError, SimError) as exc:
                 # Take the half-added model out again, so the next spawn compiles.
-                for body in spec.worldbody.bodies:
-                    if id(body) not in bodies_before:
-                        spec.delete(body)
-                for mesh in spec.meshes:
-                    if id(mesh) not in meshes_before:
-                        spec.delete(mesh)
+                for kind in _SPEC_LISTS:
+                    for element in _elements(spec, kind):
+                        if id(element) not in before[kind]:
+                            spec.delete(element)
                 raise SpawnError(f"cannot spawn '{name}': {exc}") from exc
             self._model, self._data = model, data
             self._generation += 1
@@ -327,14 +338,31 @@ class World:
         )
 
     def spawn_urdf(self, name: str, urdf: str, pose: Pose) -> ModelInfo:
-        """Add the robot of a URDF text as model `name`, its root fixed to the world at `pose`."""
-        from ar4sim.description import add_robot_to_spec
+        """Add the robot of a URDF text as model `name`, its root fixed to the world at `pose`.
+
+        Its MuJoCo names are the URDF names behind the prefix `<name>/` (leading slashes of
+        `name` dropped), e.g. `left_arm/joint_1`.
+        """
+        from ar4sim.description.errors import DescriptionError
+        from ar4sim.description.mjspec import attach_robot
+
+        prefix = name.strip("/") + "/"
 
         def build(spec: mujoco.MjSpec) -> ModelInfo:
-            root_body = add_robot_to_spec(spec, urdf, name=name, pose=pose)
+            try:
+                placed = attach_robot(spec, urdf, prefix, pose)
+            except DescriptionError as exc:
+                raise SpawnError(str(exc)) from exc
+            # Gazebo's default for a model is <self_collide>false</self_collide>: its links
+            # collide with the world and other models, never with each other.
+            bodies = sorted(placed.bodies.values())
+            for i, first in enumerate(bodies):
+                for second in bodies[i + 1:]:
+                    spec.add_exclude(bodyname1=first, bodyname2=second)
             return ModelInfo(
-                name=name, static=False, canonical_body=root_body,
-                T_canonical_model=Pose(), bodies=(root_body,),
+                name=name, static=False, canonical_body=placed.root_body,
+                T_canonical_model=Pose(), bodies=tuple(placed.bodies.values()),
+                joint_prefix=prefix,
             )
 
         return self.add_to_spec(name, build)
