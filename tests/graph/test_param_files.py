@@ -133,7 +133,7 @@ def test_arrays_of_each_type() -> None:
         ("n:\n  ros__parameters:\n    m: [[1]]\n", 3, "found a sequence"),
         ("ros__parameters:\n  a: 1\n", 1, "there are no node names before ros__parameters"),
         ("node:\n  use_sim_time: true\n", 2,
-         "expected a mapping of node names under 'node/use_sim_time', found a value"),
+         "expected a mapping of node names under 'node/use_sim_time', found 'true'"),
         ("n:\n  ros__parameters: 5\n", 2, "'ros__parameters' of '/n' must be a mapping"),
         ("9lives:\n  ros__parameters: {a: 1}\n", 2,
          "node name of '/9lives': node name must not start with a number"),
@@ -141,6 +141,7 @@ def test_arrays_of_each_type() -> None:
         ("a: &anchor\n  ros__parameters: {x: 1}\nb: *anchor\n", 3, "aliases are not supported"),
         ("n:\n  ros__parameters:\n    a: [1, 2\n", 4, "not valid YAML"),
         ("just_a_string\n", 1, "expected a mapping of node names at the top of the file"),
+        ("- a\n- b\n", 1, "at the top of the file, found a sequence"),
         ("n: {x: {y: {}}}\n", 1, "no 'ros__parameters' found"),
     ],
 )  # fmt: skip

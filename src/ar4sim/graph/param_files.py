@@ -225,9 +225,10 @@ def _walk_nodes(
     """Walk the node-name levels of a file until each `ros__parameters` key."""
     if not isinstance(node, yaml.MappingNode):
         where = f"under '{'/'.join(names)}'" if names else "at the top of the file"
+        found = "a sequence" if isinstance(node, yaml.SequenceNode) else f"'{node.value}'"
         raise ParamFileError(
             source, _line(node),
-            f"expected a mapping of node names {where}, found a value; a parameter file looks "
+            f"expected a mapping of node names {where}, found {found}; a parameter file looks "
             f"like 'node_name: {{{PARAMS_KEY}: {{param: value}}}}'",
         )
     for key_node, value_node in node.value:
