@@ -12,6 +12,7 @@ import array
 import builtins
 import enum
 import math
+import threading
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
@@ -337,6 +338,9 @@ class ParameterStore:
         self._listeners: list[ChangeListener] = []
         self.allow_undeclared_parameters = allow_undeclared_parameters
         self.where = where
+        # Service callbacks may set parameters from executor threads while the node declares;
+        # re-entrant so a callback may read the store.
+        self._lock = threading.RLock()
         if automatically_declare_parameters_from_overrides:
             for name, parameter in self._overrides.items():
                 self.declare(
@@ -488,6 +492,16 @@ class ParameterStore:
         parameter without a value), unless ``descriptor.dynamic_typing``. A declared name, a
         wrong override type or a refusing on-set callback raise ParameterError.
         """
+        with self._lock:
+            return self._declare(name, default, descriptor, ignore_override)
+
+    def _declare(
+        self,
+        name: str,
+        default: Any,
+        descriptor: ParameterDescriptor | None,
+        ignore_override: bool,
+    ) -> Parameter:
         validate_parameter_name(name, self.where)
         if name in self._values:
             raise ParameterAlreadyDeclaredError(name, self.where)
@@ -532,12 +546,13 @@ class ParameterStore:
 
     def undeclare(self, name: str) -> None:
         """Remove parameter ``name``; raise when it is undeclared or read-only."""
-        if name not in self._values:
-            raise ParameterNotDeclaredError(name, self.where)
-        if self._descriptors[name].read_only:
-            raise ParameterImmutableError(name)
-        del self._values[name]
-        del self._descriptors[name]
+        with self._lock:
+            if name not in self._values:
+                raise ParameterNotDeclaredError(name, self.where)
+            if self._descriptors[name].read_only:
+                raise ParameterImmutableError(name)
+            del self._values[name]
+            del self._descriptors[name]
 
     # -- setting ------------------------------------------------------------------------------
 
@@ -550,7 +565,10 @@ class ParameterStore:
 
         A parameter set to NOT_SET (value None) is undeclared.
         """
-        batch = list(parameters)
+        with self._lock:
+            return self._set_atomically(list(parameters))
+
+    def _set_atomically(self, batch: builtins.list[Parameter]) -> SetResult:
         if self._pre_set:
             rewritten: builtins.list[Parameter] = []
             for callback in self._pre_set:
