@@ -22,6 +22,7 @@ def ar4_urdf(
     plugin: str = "mock_components/GenericSystem",
     hardware_params: dict[str, str] | None = None,
     gripper: bool = True,
+    gripper_params: dict[str, str] | None = None,
 ) -> str:
     """Return URDF text with an arm system and (optionally) a gripper system."""
     joints = []
@@ -71,7 +72,10 @@ def ar4_urdf(
             )
         systems.append(
             f'<ros2_control name="ar_gripper" type="system"><hardware><plugin>{plugin}</plugin>'
-            f'<param name="tf_prefix">{prefix}</param></hardware>'
+            f'<param name="tf_prefix">{prefix}</param>'
+            + "".join(f'<param name="{k}">{v}</param>' for k, v in (gripper_params or {}).items())
+            + "</hardware>"
+
             f'<joint name="{prefix}gripper_jaw1_joint">'
             '<command_interface name="position"><param name="min">0</param>'
             '<param name="max">0.014</param></command_interface>'

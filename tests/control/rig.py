@@ -38,11 +38,12 @@ class Rig:
         rate: int = 100,
         activate: bool = True,
         hardware_params: dict[str, str] | None = None,
+        gripper_params: dict[str, str] | None = None,
     ) -> None:
         params: dict[str, object] = {"update_rate": rate}
         params.update({f"{n}.type": t for n, (t, _) in controllers.items()})
         self.cm = ControllerManager(
-            urdf or ar4_urdf(hardware_params=hardware_params),
+            urdf or ar4_urdf(hardware_params=hardware_params, gripper_params=gripper_params),
             parameters=params,
             controller_parameters={n: p for n, (_, p) in controllers.items()},
         )

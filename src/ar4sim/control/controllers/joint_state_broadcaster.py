@@ -1,0 +1,170 @@
+"""`joint_state_broadcaster/JointStateBroadcaster`: publish every joint's state each cycle.
+
+It claims no command interface. Each cycle it builds the `/joint_states` sample (position,
+velocity and effort per joint, NaN where an interface is missing) and the
+`/dynamic_joint_states` sample (every state interface of every component it reads), and hands
+them to `on_state`, which the graph side publishes.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ar4sim.control.controllers.base import ControllerInterface
+from ar4sim.control.interfaces import (
+    HW_IF_EFFORT,
+    HW_IF_POSITION,
+    HW_IF_VELOCITY,
+    InterfaceConfiguration,
+)
+from ar4sim.control.parameters import ParameterSchema, ParameterSpec
+from ar4sim.control.return_type import CallbackReturn, ReturnType
+
+
+@dataclass(frozen=True)
+class JointStateSample:
+    """One sensor_msgs/JointState."""
+
+    stamp_s: float
+    frame_id: str
+    name: list[str]
+    position: list[float]
+    velocity: list[float]
+    effort: list[float]
+
+
+@dataclass(frozen=True)
+class DynamicJointStateSample:
+    """One control_msgs/DynamicJointState: interface names and values per joint."""
+
+    stamp_s: float
+    frame_id: str
+    joint_names: list[str]
+    interface_names: list[list[str]]
+    values: list[list[float]]
+
+
+class JointStateBroadcaster(ControllerInterface):
+    """Reads state interfaces and reports them as joint states."""
+
+    PARAMETERS = ParameterSchema(
+        [
+            ParameterSpec("use_local_topics", "bool", False, "publish under ~/ instead of /"),
+            ParameterSpec("joints", "string_array", [], "joints to publish (with interfaces)"),
+            ParameterSpec("interfaces", "string_array", [], "interfaces to publish (with joints)"),
+            ParameterSpec("extra_joints", "string_array", [], "names published with zeros"),
+            ParameterSpec("map_interface_to_joint_state.position", "string", HW_IF_POSITION,
+                          "interface shown as position"),
+            ParameterSpec("map_interface_to_joint_state.velocity", "string", HW_IF_VELOCITY,
+                          "interface shown as velocity"),
+            ParameterSpec("map_interface_to_joint_state.effort", "string", HW_IF_EFFORT,
+                          "interface shown as effort"),
+            ParameterSpec("use_urdf_to_filter", "bool", True,
+                          "without `joints`, publish only the URDF's moving joints"),
+            ParameterSpec("frame_id", "string", "base_link", "header.frame_id"),
+            ParameterSpec("publish_dynamic_joint_states", "bool", True,
+                          "also publish dynamic_joint_states"),
+        ]
+    )
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.joint_state: JointStateSample | None = None
+        self.dynamic_joint_state: DynamicJointStateSample | None = None
+        self.on_state: Callable[[JointStateSample, DynamicJointStateSample | None], None] | None
+        self.on_state = None
+        """Called each cycle with both samples (the graph side publishes them); must not block."""
+        self._names: list[str] = []
+        self._slots_by_joint: list[dict[int, int]] = []
+        self._dyn_names: list[str] = []
+        self._dyn_ifaces: list[list[str]] = []
+        self._dyn_slots: list[tuple[int, int]] = []
+
+    def _by_interfaces(self) -> bool:
+        return bool(self.params.strings("joints")) and bool(self.params.strings("interfaces"))
+
+    def command_interface_configuration(self) -> InterfaceConfiguration:
+        """Claim nothing."""
+        return InterfaceConfiguration.none()
+
+    def state_interface_configuration(self) -> InterfaceConfiguration:
+        """Read joints × interfaces when both are given, otherwise every state interface."""
+        if self._by_interfaces():
+            return InterfaceConfiguration.individual(
+                [f"{j}/{i}" for j in self.params.strings("joints")
+                 for i in self.params.strings("interfaces")]
+            )
+        return InterfaceConfiguration.all()
+
+    def on_activate(self) -> CallbackReturn:
+        """Work out the published joints, their order, and where each value comes from."""
+        # field index (0 position, 1 velocity, 2 effort) → interface shown in that field
+        shown: dict[int, str] = {
+            0: self.params.text("map_interface_to_joint_state.position"),
+            1: self.params.text("map_interface_to_joint_state.velocity"),
+            2: self.params.text("map_interface_to_joint_state.effort"),
+        }
+        listed = self.params.strings("interfaces") if self._by_interfaces() else []
+        for standard, field_index in ((HW_IF_POSITION, 0), (HW_IF_VELOCITY, 1),
+                                      (HW_IF_EFFORT, 2)):
+            if standard in listed:
+                shown[field_index] = standard
+        per_joint: dict[str, dict[int, int]] = {}
+        self._dyn_names, self._dyn_ifaces, self._dyn_slots = [], [], []
+        for k, state in enumerate(self.state_interfaces):
+            joint = state.prefix_name
+            if joint not in self._dyn_names:
+                self._dyn_names.append(joint)
+                self._dyn_ifaces.append([])
+            row = self._dyn_names.index(joint)
+            self._dyn_ifaces[row].append(state.interface_name)
+            self._dyn_slots.append((row, len(self._dyn_ifaces[row]) - 1))
+            for field_index, iface in shown.items():
+                if iface == state.interface_name:
+                    per_joint.setdefault(joint, {})[field_index] = k
+        if self.params.strings("joints"):
+            names = [j for j in self.params.strings("joints") if j in per_joint]
+        else:
+            names = list(per_joint)
+            moving = {n for n, lim in self.joint_limits.items() if lim.type != "fixed"}
+            if self.params.flag("use_urdf_to_filter") and self.joint_limits:
+                # urdfdom keeps joints in a name-keyed map, so "URDF order" is sorted by name
+                names = sorted(n for n in names if n in moving)
+        self._names = names
+        self._slots_by_joint = [per_joint[n] for n in names]
+        return CallbackReturn.SUCCESS
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Return the names `/joint_states` carries, extra joints included."""
+        return [*self._names, *self.params.strings("extra_joints")]
+
+    def update(self, time_s: float, period_s: float) -> ReturnType:
+        """Build this cycle's joint-state samples."""
+        values = [s.get_value() for s in self.state_interfaces]
+        fields: list[list[float]] = [[], [], []]
+        for slots in self._slots_by_joint:
+            for field_index in range(3):
+                k = slots.get(field_index)
+                fields[field_index].append(values[k] if k is not None else math.nan)
+        extra = self.params.strings("extra_joints")
+        for field_index in range(3):
+            fields[field_index].extend([0.0] * len(extra))
+        frame = self.params.text("frame_id")
+        self.joint_state = JointStateSample(time_s, frame, self.joint_names, *fields)
+        dynamic = None
+        if self.params.flag("publish_dynamic_joint_states"):
+            rows: list[list[float]] = [[0.0] * len(i) for i in self._dyn_ifaces]
+            for (row, col), value in zip(self._dyn_slots, values, strict=True):
+                rows[row][col] = value
+            dynamic = DynamicJointStateSample(time_s, frame, list(self._dyn_names),
+                                              [list(i) for i in self._dyn_ifaces], rows)
+        self.dynamic_joint_state = dynamic
+        if self.on_state is not None:
+            try:
+                self.on_state(self.joint_state, dynamic)
+            except Exception as exc:  # publishing is best effort, the loop goes on
+                self.logger.debug("joint state hook failed: %s", exc)
+        return ReturnType.OK
