@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ar4sim.graph.errors import GraphError
 from ar4sim.graph.names import (
@@ -276,3 +278,24 @@ def test_resolve_name_expands_remaps_and_validates() -> None:
     )
     with pytest.raises(InvalidNameError, match="invalid topic name 'bad name'"):
         resolve_name("bad name", "jsb", "/left")
+
+
+TOKENS = st.from_regex(r"[a-z][a-z0-9]{0,6}(_[a-z0-9]{1,4})?", fullmatch=True)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    parts=st.lists(TOKENS, min_size=1, max_size=4),
+    ns_parts=st.lists(TOKENS, max_size=3),
+    node=TOKENS,
+)
+def test_relative_names_join_the_namespace_and_stay_valid(
+    parts: list[str], ns_parts: list[str], node: str
+) -> None:
+    namespace = "/" + "/".join(ns_parts)
+    name = "/".join(parts)
+    resolved = resolve_name(name, node, namespace)
+    assert resolved == (namespace.rstrip("/") + "/" + name)
+    assert validate_full_topic_name(resolved) == resolved
+    rule = RemapRule.parse(f"{node}:{name}:=/elsewhere/{parts[-1]}")
+    assert remap_name(resolved, [rule], node, namespace) == f"/elsewhere/{parts[-1]}"

@@ -6,6 +6,8 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ar4sim.graph.errors import GraphError
 from ar4sim.graph.param_files import (
@@ -243,3 +245,23 @@ def test_unmatched_node_gets_nothing() -> None:
         "use_sim_time": True,
         "action_monitor_rate": 20.0,
     }
+
+
+# Strings that neither YAML nor rcl would read as anything but a string.
+SAFE_STRINGS = st.from_regex(r"s_[a-z0-9_]{0,8}", fullmatch=True)
+VALUES = st.one_of(
+    st.booleans(),
+    st.integers(min_value=-(2**63), max_value=2**63 - 1),
+    st.floats(allow_nan=False, allow_infinity=False),
+    SAFE_STRINGS,
+    st.lists(st.integers(min_value=-1000, max_value=1000), min_size=1, max_size=4),
+    st.lists(SAFE_STRINGS, min_size=1, max_size=4),
+)
+NAMES = st.from_regex(r"[a-z][a-z0-9_]{0,6}", fullmatch=True)
+
+
+@settings(max_examples=60, deadline=None)
+@given(params=st.dictionaries(NAMES, VALUES, min_size=1, max_size=6))
+def test_values_written_by_yaml_come_back_unchanged(params: dict[str, object]) -> None:
+    source = params_from_dict({"/**": {"ros__parameters": {"group": params}}})
+    assert source == {"/**": {f"group.{k}": v for k, v in params.items()}}
