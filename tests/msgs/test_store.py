@@ -405,3 +405,43 @@ def test_bad_definition_files_fail_with_the_file_named(tmp_path) -> None:  # typ
     (folder / "Broken.srv").write_text("std_msgs/Nope thing\n---\n")
     with pytest.raises(DefinitionError, match=r"Broken\.srv: field 'thing' .*'std_msgs/msg/Nope'"):
         TypeStore(extra_dirs=[tmp_path])
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "geometry_msgs/msg/PoseStamped",
+        "sensor_msgs/msg/JointState",
+        "control_msgs/msg/JointTrajectoryControllerState",
+        "controller_manager_msgs/msg/ControllerManagerActivity",
+        "control_msgs/msg/DynamicJointState",
+        "moveit_msgs/msg/ServoStatus",
+    ],
+)
+def test_schema_text_parses_back_to_the_same_types(store: TypeStore, name: str) -> None:
+    from rosbags.typesys import get_types_from_msg
+
+    text = store.schema_text(name)
+    assert text.count("\nMSG: ") == len(set(text.split("\nMSG: ")[1:]))
+    parsed = get_types_from_msg(text, name)
+    assert name in parsed
+    for type_name, (_, fields) in parsed.items():
+        want = [(f, d) for f, d in store._rb.fielddefs[type_name][1]]  # noqa: SLF001
+        assert [(f, d) for f, d in fields] == want, type_name
+
+
+def test_schema_text_layout(store: TypeStore) -> None:
+    text = store.schema_text("geometry_msgs/msg/PoseStamped")
+    blocks = text.split("=" * 80 + "\n")
+    assert blocks[0] == "std_msgs/Header header\nPose pose\n"
+    assert blocks[1].startswith("MSG: std_msgs/msg/Header\n")
+    assert {b.splitlines()[0] for b in blocks[1:]} == {
+        "MSG: std_msgs/msg/Header",
+        "MSG: builtin_interfaces/msg/Time",
+        "MSG: geometry_msgs/msg/Pose",
+        "MSG: geometry_msgs/msg/Point",
+        "MSG: geometry_msgs/msg/Quaternion",
+    }
+    feedback = store.schema_text("example_interfaces/action/Fibonacci_FeedbackMessage")
+    assert "MSG: example_interfaces/action/Fibonacci_Feedback\n" in feedback
+    assert "MSG: unique_identifier_msgs/msg/UUID\nuint8[16] uuid\n" in feedback

@@ -29,8 +29,10 @@ _PRIMITIVES = frozenset(
     }
 )
 _FIELD = re.compile(
-    r"^\s*(?P<type>[A-Za-z]\w*(?:/[A-Za-z]\w*)?)(?:<=\d+)?(?:\[[^\]]*\])?\s+[A-Za-z]\w*(?P<rest>.*)$"
+    r"^\s*(?P<type>[A-Za-z]\w*(?:/[A-Za-z]\w*){0,2})(?:<=\d+)?(?:\[[^\]]*\])?"
+    r"\s+[A-Za-z]\w*(?P<rest>.*)$"
 )
+_SCHEMA_SEPARATOR = "=" * 80
 _SEPARATOR = "---"
 
 
@@ -42,9 +44,11 @@ def nested_type(line: str, package: str) -> str | None:
     spelt = match["type"]
     if spelt in _PRIMITIVES:
         return None
-    if "/" in spelt:
-        pkg, base = spelt.split("/")
-        return f"{pkg}/msg/{base}"
+    parts = spelt.split("/")
+    if len(parts) == 3:
+        return spelt
+    if len(parts) == 2:
+        return f"{parts[0]}/msg/{parts[1]}"
     return f"{package}/msg/{spelt}"
 
 
@@ -86,3 +90,29 @@ def _render(
         nested = nested_type(line, package)
         if nested is not None and known(nested):
             _render(text_of(nested), nested.split("/")[0], False, depth + 1, text_of, known, out)
+
+
+def render_schema(
+    name: str,
+    text_of: Callable[[str], str],
+    known: Callable[[str], bool],
+) -> str:
+    """Return the ``ros2msg`` text of ``name``: its definition, then every type it uses once."""
+    order: list[str] = []
+    pending = [name]
+    while pending:
+        current = pending.pop(0)
+        if current in order:
+            continue
+        order.append(current)
+        package = current.split("/")[0]
+        for line in text_of(current).splitlines():
+            nested = nested_type(line, package)
+            if nested is not None and known(nested) and nested not in order:
+                pending.append(nested)
+    parts = [text_of(order[0]).rstrip("\n")]
+    for dependency in order[1:]:
+        parts.append(
+            f"{_SCHEMA_SEPARATOR}\nMSG: {dependency}\n{text_of(dependency).rstrip(chr(10))}"
+        )
+    return "\n".join(parts) + "\n"

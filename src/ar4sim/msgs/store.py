@@ -33,7 +33,7 @@ from .errors import (
     SerializationError,
     UnknownTypeError,
 )
-from .interface_text import render_definition
+from .interface_text import render_definition, render_schema
 from .names import KINDS, dds_type_name, split_name
 
 #: numpy dtype of each numeric base type, used for arrays and sequences.
@@ -322,6 +322,14 @@ class TypeStore:
         self.kind(name)
         return render_definition(name, self._definition_text, self._nested_exists)
 
+    def schema_text(self, name: str) -> str:
+        """Return the ``ros2msg`` complete definition rosbag2 stores in MCAP and db3 bags.
+
+        The type's own text comes first, then each type it uses, once, after a line of 80 ``=``
+        and a ``MSG: pkg/msg/Name`` line.
+        """
+        return render_schema(self._message_name(name), self._definition_text, self._nested_exists)
+
     def _nested_exists(self, name: str) -> bool:
         """Tell whether a nested type a definition names is known."""
         return name in self._rb.fielddefs
@@ -528,8 +536,12 @@ def _type_spelling(desc: Any, package: str) -> str:
         else:
             suffix = f"[<={size}]" if size else "[]"
     if inner[0] == Nodetype.NAME:
-        pkg, _, base = split_name(inner[1])
-        spelt = base if pkg == package else f"{pkg}/{base}"
+        pkg, kind, base = split_name(inner[1])
+        # .msg files name msg types without their folder; derived types keep it.
+        if kind != "msg":
+            spelt = inner[1]
+        else:
+            spelt = base if pkg == package else f"{pkg}/{base}"
     else:
         base, bound = inner[1]
         spelt = f"{base}<={bound}" if bound else base
