@@ -140,23 +140,22 @@ class MujocoSystem(HardwareComponent):
 
     def on_configure(self) -> CallbackReturn:
         """Find each joint in the world; fail naming the joints the robot has."""
-        with self._world.lock:
-            return CallbackReturn.SUCCESS if self._resolve() else CallbackReturn.ERROR
+        return CallbackReturn.SUCCESS if self._resolve() else CallbackReturn.ERROR
 
     def on_activate(self) -> CallbackReturn:
         """Start applying commands every physics step, holding the joints where they are."""
-        with self._world.lock:
-            if not self._resolve():
-                return CallbackReturn.ERROR
-            self.read(0.0, 0.0)
-            for joint in self._joints:
-                joint.position_target = math.nan
-                joint.velocity_target = math.nan
-                joint.effort_target = math.nan
-            if self._hook is None:
-                self._hook = self._world.add_hook(
-                    HookStage.BEFORE_STEP, self._apply, f"hardware {self.info.name}"
-                )
+        # No world lock here: the world may be stepping this robot's controller manager.
+        if not self._resolve():
+            return CallbackReturn.ERROR
+        self.read(0.0, 0.0)
+        for joint in self._joints:
+            joint.position_target = math.nan
+            joint.velocity_target = math.nan
+            joint.effort_target = math.nan
+        if self._hook is None:
+            self._hook = self._world.add_hook(
+                HookStage.BEFORE_STEP, self._apply, f"hardware {self.info.name}"
+            )
         return CallbackReturn.SUCCESS
 
     def on_deactivate(self) -> CallbackReturn:

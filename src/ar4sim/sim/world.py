@@ -96,7 +96,10 @@ class World:
         import mujoco
 
         self.lock = threading.RLock()
-        self._hooks: dict[HookStage, list[_HookEntry]] = {stage: [] for stage in HookStage}
+        # Hooks are added and removed under their own lock, never the step's: a controller
+        # manager thread that holds its own lock may add a hook while the world steps.
+        self._hook_lock = threading.Lock()
+        self._hooks: dict[HookStage, tuple[_HookEntry, ...]] = {stage: () for stage in HookStage}
         self._serial = 0
         self._steps = 0
         self._generation = 0
@@ -218,25 +221,25 @@ class World:
     # -- hooks ---------------------------------------------------------------------------------
     def add_hook(self, stage: HookStage, hook: Hook, name: str = "") -> HookHandle:
         """Run `hook(world)` at `stage`, after the hooks already added to that stage."""
-        with self.lock:
+        with self._hook_lock:
             self._serial += 1
             handle = HookHandle(stage, name or getattr(hook, "__name__", "hook"), self._serial)
-            self._hooks[stage].append(_HookEntry(handle, hook))
+            self._hooks[stage] = (*self._hooks[stage], _HookEntry(handle, hook))
             return handle
 
     def remove_hook(self, handle: HookHandle) -> None:
         """Stop running the hook `handle` names (no error if it is gone already)."""
-        with self.lock:
-            self._hooks[handle.stage] = [
+        with self._hook_lock:
+            self._hooks[handle.stage] = tuple(
                 e for e in self._hooks[handle.stage] if e.handle != handle
-            ]
+            )
 
     def hooks(self, stage: HookStage) -> list[str]:
         """Return the names of the hooks of `stage`, in the order they run."""
         return [e.handle.name for e in self._hooks[stage]]
 
     def _run_hooks(self, stage: HookStage, errors: list[str]) -> None:
-        for entry in list(self._hooks[stage]):
+        for entry in self._hooks[stage]:
             try:
                 entry.hook(self)
             except Exception as exc:  # noqa: BLE001 - a failing hook must not stop the world
