@@ -9,7 +9,13 @@ from ar4sim.description.errors import (
     XacroError,
 )
 from ar4sim.description.kinematics import KinematicTree
-from ar4sim.description.mjspec import RobotInSpec, add_robot_to_spec, attach_robot, robot_spec
+from ar4sim.description.mjspec import (
+    RobotInSpec,
+    add_robot_to_spec,
+    attach_robot,
+    remove_robot,
+    robot_spec,
+)
 from ar4sim.description.running import add_robot_to_running, copy_state_by_name
 from ar4sim.description.srdf import SemanticModel, load_srdf, parse_srdf
 from ar4sim.description.urdf import UrdfModel, load_urdf, parse_urdf
@@ -36,6 +42,7 @@ __all__ = [
     "parse_srdf",
     "parse_urdf",
     "plan_actuators",
+    "remove_robot",
     "process_xacro",
     "robot_spec",
     "run_xacro",

@@ -9,7 +9,7 @@ joint equality constraints, and the SRDF's disabled collision pairs become conta
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
@@ -60,6 +60,8 @@ class RobotInSpec:
     joints: dict[str, str]
     actuators: dict[str, str]
     actuator_kinds: dict[str, str]
+    frame: mujoco.MjsFrame | None = field(default=None, compare=False, repr=False)
+    """The world frame the robot hangs from; deleting it takes the whole robot out."""
 
 
 def quat_of_rpy(rpy: Sequence[float]) -> list[float]:
@@ -337,7 +339,15 @@ def attach_robot(
         joints={j.name: name_prefix + j.name for j in model.walk() if j.type != "fixed"},
         actuators={p.joint: name_prefix + p.joint for p in plans},
         actuator_kinds={p.joint: p.kind for p in plans},
+        frame=frame,
     )
+
+
+def remove_robot(world_spec: mujoco.MjSpec, placed: RobotInSpec) -> None:
+    """Take a robot that `attach_robot` placed out of `world_spec` again, with all its parts."""
+    if placed.frame is not None:
+        # The attached bodies, joints, actuators, equalities and excludes go with their frame.
+        world_spec.delete(placed.frame)
 
 
 def add_robot_to_spec(

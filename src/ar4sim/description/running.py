@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 from ar4sim.description.actuation import ActuationOptions
 from ar4sim.description.errors import DescriptionError
-from ar4sim.description.mjspec import PoseLike, RobotInSpec, attach_robot
+from ar4sim.description.mjspec import PoseLike, RobotInSpec, attach_robot, remove_robot
 from ar4sim.description.srdf import SemanticModel
 from ar4sim.description.urdf import UrdfModel
 
@@ -93,14 +93,11 @@ def add_robot_to_running(
     """
     import mujoco
 
-    frames_before = {id(f) for f in spec.frames}
     placed = attach_robot(spec, robot, name_prefix, pose, semantic, options)
     try:
         new_model = spec.compile()
     except ValueError as exc:
-        for frame in spec.frames:
-            if id(frame) not in frames_before:
-                spec.delete(frame)
+        remove_robot(spec, placed)
         raise DescriptionError(
             f"the world does not compile with robot '{name_prefix}': {exc}"
         ) from exc
