@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from ar4sim.description.errors import DescriptionError
+from ar4sim.description.mjspec import attach_robot, robot_names
 from ar4sim.description.running import add_robot_to_running, copy_state_by_name
 
 from .ar4_files import gazebo_urdf, srdf
@@ -15,8 +16,6 @@ from .mujoco_rig import At, world_spec
 
 def test_adding_a_robot_keeps_the_other_robots_state() -> None:
     spec = world_spec(-9.81)
-    from ar4sim.description.mjspec import attach_robot
-
     attach_robot(spec, gazebo_urdf("mk3", "/left"), "left/", At((-0.5, 0, 0)), srdf("mk3"))
     m = spec.compile()
     d = mujoco.MjData(m)
@@ -31,11 +30,13 @@ def test_adding_a_robot_keeps_the_other_robots_state() -> None:
     ctrl_before = d.ctrl.copy()
     assert abs(before["left/joint_2"][1][0]) > 0.5
 
-    m2, d2, right = add_robot_to_running(
+    m2, d2 = add_robot_to_running(
         m, d, spec, gazebo_urdf("mk3", "/right"), "right/", At((0.5, 0, 0)), srdf("mk3")
     )
     assert m2.njnt == 2 * m.njnt and m2.nu == 2 * m.nu
-    assert right.joints["joint_1"] == "right/joint_1"
+    right = robot_names(gazebo_urdf("mk3", "/right"), "right/")
+    assert m2.joint(right.joints["joint_1"]).name == "right/joint_1"
+    assert m2.actuator(right.actuators["gripper_jaw1_joint"]).name == "right/gripper_jaw1_joint"
     assert d2.time == d.time
     for name, (qpos, qvel) in before.items():
         assert np.array_equal(d2.joint(name).qpos, qpos), name
@@ -79,8 +80,6 @@ def test_a_robot_that_cannot_be_added_leaves_the_world_as_it_was() -> None:
 
 
 def test_a_robot_that_does_not_compile_is_taken_out_again() -> None:
-    from ar4sim.description.mjspec import attach_robot
-
     spec = world_spec(0.0)
     attach_robot(spec, gazebo_urdf("mk3"), "left/", At((-0.5, 0, 0)), srdf("mk3"))
     m = spec.compile()

@@ -14,6 +14,7 @@ from ar4sim.description.mjspec import (
     add_robot_to_spec,
     attach_robot,
     remove_robot,
+    robot_names,
     robot_spec,
 )
 from ar4sim.description.running import add_robot_to_running, copy_state_by_name
@@ -44,6 +45,7 @@ __all__ = [
     "plan_actuators",
     "remove_robot",
     "process_xacro",
+    "robot_names",
     "robot_spec",
     "run_xacro",
     "xacro_command",

@@ -9,7 +9,7 @@ joint equality constraints, and the SRDF's disabled collision pairs become conta
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
@@ -328,6 +328,14 @@ def attach_robot(
     except ValueError as exc:
         world_spec.delete(frame)
         raise DescriptionError(f"cannot attach robot '{model.name}': {exc}", model.source) from exc
+    return replace(robot_names(model, name_prefix, options), frame=frame)
+
+
+def robot_names(
+    robot: UrdfModel | str, name_prefix: str, options: ActuationOptions | None = None
+) -> RobotInSpec:
+    """Return the MuJoCo names `attach_robot` gives `robot`'s parts under `name_prefix`."""
+    model = _model(robot)
     root = model.root
     root_is_world = _is_empty(model.links[root])
     body_links = [j.child for j in model.walk()] + ([] if root_is_world else [root])
@@ -339,7 +347,6 @@ def attach_robot(
         joints={j.name: name_prefix + j.name for j in model.walk() if j.type != "fixed"},
         actuators={p.joint: name_prefix + p.joint for p in plans},
         actuator_kinds={p.joint: p.kind for p in plans},
-        frame=frame,
     )
 
 

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 from ar4sim.description.actuation import ActuationOptions
 from ar4sim.description.errors import DescriptionError
-from ar4sim.description.mjspec import PoseLike, RobotInSpec, attach_robot, remove_robot
+from ar4sim.description.mjspec import PoseLike, attach_robot, remove_robot
 from ar4sim.description.srdf import SemanticModel
 from ar4sim.description.urdf import UrdfModel
 
@@ -82,11 +82,11 @@ def add_robot_to_running(
     pose: PoseLike | None = None,
     semantic: SemanticModel | str | None = None,
     options: ActuationOptions | None = None,
-) -> tuple[mujoco.MjModel, mujoco.MjData, RobotInSpec]:
-    """Attach `robot` to `spec` and return the new model, data and the robot's names.
+) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """Attach `robot` to `spec` and return the new model and a data that keeps every state.
 
     `spec` is the spec `model` was compiled from; the new data holds every earlier joint's and
-    actuator's state.
+    actuator's state. `robot_names(robot, name_prefix)` gives the new robot's MuJoCo names.
 
     If the new model does not compile, the robot is taken out of `spec` again and
     DescriptionError says why; `model` and `data` are untouched either way.
@@ -104,4 +104,4 @@ def add_robot_to_running(
     new_data = mujoco.MjData(new_model)
     copy_state_by_name(model, data, new_model, new_data)
     mujoco.mj_forward(new_model, new_data)
-    return new_model, new_data, placed
+    return new_model, new_data
