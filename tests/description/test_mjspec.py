@@ -58,6 +58,11 @@ def test_ranges_actuators_and_mimic() -> None:
     assert m.nexclude == 14
 
 
+def test_an_srdf_for_other_names_is_refused() -> None:
+    with pytest.raises(InvalidModelError, match="'left_joint_1'"):
+        robot_spec(gazebo_urdf("mk3"), srdf("mk3", tf_prefix="left_"))
+
+
 def test_velocity_only_joint_gets_a_velocity_servo() -> None:
     urdf = parse_urdf(gazebo_urdf("mk3"))
     arm = urdf.ros2_control[0]

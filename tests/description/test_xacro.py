@@ -87,3 +87,13 @@ def test_degrees_tag_of_the_model_config() -> None:
     assert config["joint_limits"]["joint_4"]["max"] == 180 * (math.pi / 180.0)
     assert config["l6_length"] == 0.041
     assert config["mesh_set"] == "ar4_mk3"
+
+
+def test_find_of_an_unknown_package_names_it(tmp_path: Path) -> None:
+    doc = tmp_path / "finds.xacro"
+    doc.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r">\n'
+                   '  <xacro:include filename="$(find annin_ar9_description)/urdf/x.xacro"/>\n'
+                   '</robot>\n')
+    for run in (process_xacro, run_xacro):
+        with pytest.raises(XacroError, match="package 'annin_ar9_description' not found"):
+            run(doc)

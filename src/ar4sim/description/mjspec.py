@@ -191,6 +191,9 @@ def robot_spec(
 
     model = _model(robot)
     srdf = _semantic(semantic)
+    if srdf is not None:
+        # An SRDF written for another prefix or robot would silently exclude nothing.
+        srdf.check_against(model)
     opts = options or ActuationOptions()
     if base_dir is None and model.source not in ("<string>", "<robot_description>"):
         base_dir = Path(model.source).parent
