@@ -34,6 +34,7 @@ class ControlLoop:
         self._next_index = 0
         self._start_ns = 0
         self._last_ns: int | None = None
+        self._next_ns = 0
         self.last_result: object = None
 
     @property
@@ -50,7 +51,7 @@ class ControlLoop:
         now_ns = world.time_ns
         if self._last_ns is None:
             self._start_ns = now_ns
-        elif now_ns < self._boundary_ns(self._next_index):
+        elif now_ns < self._next_ns:
             return
         period_ns = 0 if self._last_ns is None else now_ns - self._last_ns
         self._last_ns = now_ns
@@ -58,6 +59,7 @@ class ControlLoop:
         # A world stepped in one big jump runs one cycle, not a burst to catch up.
         while self._boundary_ns(self._next_index) <= now_ns:
             self._next_index += 1
+        self._next_ns = self._boundary_ns(self._next_index)
         self.last_result = self._cycle(now_ns / NS_PER_S, period_ns / NS_PER_S)
 
     def reset(self, world: World | None = None) -> None:
@@ -66,3 +68,4 @@ class ControlLoop:
         self._next_index = 0
         self._last_ns = None
         self._start_ns = 0
+        self._next_ns = 0

@@ -65,6 +65,13 @@ class _Joint:
     actuator: int = -1
     # A mimic joint held by an equality constraint of the model needs no driving.
     constrained: bool = False
+    # The handles, looked up once: the loop runs 60+ times a second per robot.
+    position_state: StateInterface | None = None
+    velocity_state: StateInterface | None = None
+    effort_state: StateInterface | None = None
+    position_command: CommandInterface | None = None
+    velocity_command: CommandInterface | None = None
+    effort_command: CommandInterface | None = None
     # Command values copied at `write`, applied every physics step until the next write.
     position_target: float = math.nan
     velocity_target: float = math.nan
@@ -130,7 +137,15 @@ class MujocoSystem(HardwareComponent):
                 commands[c.name] = CommandInterface(joint.name, c.name, c.initial_value)
                 if c.name == HW_IF_POSITION:
                     lower, upper = max(lower, c.min), min(upper, c.max)
-            joints.append(_Joint(joint.name, lower, upper, max_velocity, states, commands))
+            joints.append(_Joint(
+                joint.name, lower, upper, max_velocity, states, commands,
+                position_state=states.get(HW_IF_POSITION),
+                velocity_state=states.get(HW_IF_VELOCITY),
+                effort_state=states.get(HW_IF_EFFORT),
+                position_command=commands.get(HW_IF_POSITION),
+                velocity_command=commands.get(HW_IF_VELOCITY),
+                effort_command=commands.get(HW_IF_EFFORT),
+            ))
         for mimic in info.mimic_joints:
             joints[mimic.joint_index].mimic_of = mimic.mimicked_joint_index
             joints[mimic.joint_index].multiplier = mimic.multiplier
@@ -152,7 +167,12 @@ class MujocoSystem(HardwareComponent):
             joint.position_target = math.nan
             joint.velocity_target = math.nan
             joint.effort_target = math.nan
-        if self._hook is None:
+        # A servo keeps its set-point between writes; only joints without one need a push
+        # every physics step.
+        per_step = any(
+            j.actuator < 0 and (j.mimic_of < 0 or not j.constrained) for j in self._joints
+        )
+        if per_step and self._hook is None:
             self._hook = self._world.add_hook(
                 HookStage.BEFORE_STEP, self._apply, f"hardware {self.info.name}"
             )
@@ -184,28 +204,35 @@ class MujocoSystem(HardwareComponent):
         if not self._resolve():
             return ReturnType.ERROR
         data = self._world.data
+        qpos, qvel = data.qpos, data.qvel
         for joint in self._joints:
-            states = joint.states
-            if HW_IF_POSITION in states:
-                states[HW_IF_POSITION].set_value(float(data.qpos[joint.qpos]))
-            if HW_IF_VELOCITY in states:
-                states[HW_IF_VELOCITY].set_value(float(data.qvel[joint.dof]))
-            if HW_IF_EFFORT in states:
+            if joint.position_state is not None:
+                joint.position_state.set_value(qpos[joint.qpos])
+            if joint.velocity_state is not None:
+                joint.velocity_state.set_value(qvel[joint.dof])
+            if joint.effort_state is not None:
                 effort = data.qfrc_actuator[joint.dof] + data.qfrc_applied[joint.dof]
-                states[HW_IF_EFFORT].set_value(float(effort))
+                joint.effort_state.set_value(effort)
         return ReturnType.OK
 
     def write(self, time_s: float, period_s: float) -> ReturnType:
-        """Take the commands; they act from the next physics step on."""
+        """Take the commands: servo set-points now, per-step drives from the next step on."""
         if not self._resolve():
             return ReturnType.ERROR
+        ctrl = self._world.data.ctrl
+        isnan = math.isnan
         for joint in self._joints:
-            cmd = joint.commands
-            joint.position_target = _value(cmd.get(HW_IF_POSITION))
-            joint.velocity_target = _value(cmd.get(HW_IF_VELOCITY))
-            joint.effort_target = _value(cmd.get(HW_IF_EFFORT))
-            if not math.isnan(joint.position_target):
-                joint.position_target = min(max(joint.position_target, joint.lower), joint.upper)
+            position = _value(joint.position_command)
+            if not isnan(position):
+                position = min(max(position, joint.lower), joint.upper)
+            joint.position_target = position
+            joint.velocity_target = _value(joint.velocity_command)
+            joint.effort_target = _value(joint.effort_command)
+            if joint.actuator >= 0:
+                # The model's servo does the driving: position set-point, else velocity.
+                target = position if not isnan(position) else joint.velocity_target
+                if not isnan(target):
+                    ctrl[joint.actuator] = target
         return ReturnType.OK
 
     def _apply(self, world: World) -> None:
@@ -218,15 +245,10 @@ class MujocoSystem(HardwareComponent):
         for joint in self._joints:
             if joint.mimic_of >= 0:
                 continue
-            q = float(data.qpos[joint.qpos])
             if joint.actuator >= 0:
-                # The model's servo does the driving: position set-point, else velocity.
-                target = joint.position_target
-                if math.isnan(target):
-                    target = joint.velocity_target
-                if not math.isnan(target):
-                    data.ctrl[joint.actuator] = target
-            elif not math.isnan(joint.effort_target):
+                continue
+            q = float(data.qpos[joint.qpos])
+            if not math.isnan(joint.effort_target):
                 data.qfrc_applied[joint.dof] = joint.effort_target
             elif not math.isnan(joint.position_target):
                 feed = 0.0 if math.isnan(joint.velocity_target) else joint.velocity_target

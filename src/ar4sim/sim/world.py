@@ -258,18 +258,22 @@ class World:
         errors: list[str] = []
         done = 0
         with self.lock:
+            model, data = self._model, self._data
+            warning = data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
+            bad_before = warning.number
             for _ in range(max(0, count)):
-                self._run_hooks(HookStage.BEFORE_STEP, errors)
-                bad_before = self._data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
-                mujoco.mj_step(self._model, self._data)
+                if self._hooks[HookStage.BEFORE_STEP]:
+                    self._run_hooks(HookStage.BEFORE_STEP, errors)
+                mujoco.mj_step(model, data)
                 self._steps += 1
                 done += 1
-                if self._data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number != bad_before:
-                    errors.append(
-                        f"physics diverged at t={self.time_s:.3f} s (bad accelerations); "
-                        "MuJoCo reset the state"
-                    )
-                self._run_hooks(HookStage.AFTER_STEP, errors)
+                if self._hooks[HookStage.AFTER_STEP]:
+                    self._run_hooks(HookStage.AFTER_STEP, errors)
+            if warning.number != bad_before:
+                errors.append(
+                    f"physics diverged before t={self.time_s:.3f} s (bad accelerations); "
+                    "MuJoCo reset the state"
+                )
         return StepStatus(done, self.time_ns, tuple(errors))
 
     def run(self, stop: threading.Event, on_status: Callable[[StepStatus], None] | None = None,

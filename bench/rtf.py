@@ -1,0 +1,98 @@
+"""Real-time factor of the dual-arm world: the full step vs raw mj_step of the same model.
+
+Full: the shipped empty world, two AR4 arms spawned from the real xacro at x = ∓0.5 m, each with
+its controller manager (joint_state_broadcaster, joint_trajectory_controller, gripper_controller)
+at 60 Hz on MuJoCo-backed hardware, both arms following back-and-forth trajectories, the world
+unpaced (AR4SIM_RTF=0). Raw: `mj_step` alone on a copy of the same compiled model. Prints one
+JSON line: full_rtf, raw_rtf, ratio (goals: full_rtf >= 20, ratio >= 0.5).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+
+import mujoco
+
+from ar4sim.control.trajectory.point import JointTrajectory, TrajectoryPoint
+from ar4sim.description.xacro import process_xacro
+from ar4sim.packages.index import get_package_share_directory
+from ar4sim.sim.pose import Pose
+from ar4sim.sim.ros2_control_plugin import RobotControl, attach_controller_manager, find_plugin
+from ar4sim.sim.world import World
+
+SIM_SECONDS = float(os.environ.get("BENCH_SIM_SECONDS", "10"))
+CONTROLLERS = ("joint_state_broadcaster", "joint_trajectory_controller", "gripper_controller")
+JOINTS = [f"joint_{i}" for i in range(1, 7)]
+
+
+def build_world() -> tuple[World, list[RobotControl]]:
+    share = get_package_share_directory
+    controllers = str(share("annin_ar4_driver") / "config" / "controllers.yaml")
+    world = World.from_file(share("annin_ar4_gazebo") / "worlds" / "empty.world",
+                            environ={"AR4SIM_RTF": "0"})
+    robots = []
+    for namespace, x in (("/left", -0.5), ("/right", 0.5)):
+        urdf = process_xacro(
+            share("annin_ar4_description") / "urdf" / "ar_gazebo.urdf.xacro",
+            {"ar_model": "mk3", "namespace": namespace, "simulation_controllers": controllers},
+        )
+        model = world.spawn_urdf(f"{namespace}_arm", urdf, Pose((x, 0.0, 0.0)))
+        config = find_plugin(urdf)
+        assert config is not None
+        robot = attach_controller_manager(world, model, urdf, config)
+        for name in CONTROLLERS:
+            robot.manager.load_controller(name)
+            robot.manager.configure_controller(name)
+        result = robot.manager.switch_controllers(list(CONTROLLERS), [], 2)
+        assert result.ok, result.message
+        robots.append(robot)
+    return world, robots
+
+
+def send_trajectory(robot: RobotControl, sign: float, now_s: float) -> None:
+    jtc = robot.manager.get("joint_trajectory_controller").controller
+    points = []
+    for k in range(1, 5):
+        q = [sign * 0.4 * math.sin(k * math.pi / 8) for _ in JOINTS]
+        points.append(TrajectoryPoint(q, time_from_start_s=0.5 * k))
+    why = jtc.submit_trajectory(JointTrajectory(JOINTS, points), now_s)  # type: ignore[attr-defined]
+    assert why is None, why
+
+
+def main() -> None:
+    world, robots = build_world()
+    steps = round(SIM_SECONDS / world.step_size_s)
+    chunk = 2000  # 2 s of sim time: each trajectory lasts 2 s, then the next one goes
+    start = time.perf_counter()
+    done = 0
+    flip = 1.0
+    while done < steps:
+        for i, robot in enumerate(robots):
+            send_trajectory(robot, flip if i == 0 else -flip, world.time_s)
+        status = world.step(min(chunk, steps - done))
+        assert status.ok, status.errors
+        done += status.steps
+        flip = -flip
+    full_wall = time.perf_counter() - start
+    moved = max(abs(float(v)) for v in world.data.qpos)
+    assert moved > 0.05, "the arms did not follow their trajectories"
+
+    model = world.model
+    data = mujoco.MjData(model)
+    start = time.perf_counter()
+    for _ in range(steps):
+        mujoco.mj_step(model, data)
+    raw_wall = time.perf_counter() - start
+
+    sim_s = steps * world.step_size_s
+    full_rtf, raw_rtf = sim_s / full_wall, sim_s / raw_wall
+    print(json.dumps({"full_rtf": round(full_rtf, 2), "raw_rtf": round(raw_rtf, 2),
+                      "ratio": round(full_rtf / raw_rtf, 3), "sim_seconds": sim_s,
+                      "arms": len(robots)}))
+
+
+if __name__ == "__main__":
+    main()
