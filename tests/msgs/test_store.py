@@ -318,6 +318,20 @@ def test_new_sets_fields_and_rejects_unknown_ones(store: TypeStore) -> None:
     assert js.position.dtype == np.float64 and js.position.tolist() == [0.5]
     with pytest.raises(FieldError, match="no such field; valid fields: header, name"):
         store.new("sensor_msgs/msg/JointState", names=["j1"])
+    with pytest.raises(FieldError, match="valid fields: none"):
+        store.new("std_msgs/msg/Empty", structure_needs_at_least_one_member=1)
+    uuid = store.new("unique_identifier_msgs/msg/UUID", uuid=bytes(range(16)))
+    assert uuid.uuid.dtype == np.uint8 and uuid.uuid.tolist() == list(range(16))
+    with pytest.raises(FieldError, match="field 'uuid' of unique_identifier_msgs/msg/UUID: .*16"):
+        store.new("unique_identifier_msgs/msg/UUID", uuid=b"short")
+
+
+def test_default_store_is_shared_across_threads() -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(4) as pool:
+        stores = list(pool.map(lambda _: default_store(), range(8)))
+    assert all(s is stores[0] for s in stores)
 
 
 def test_names_lists_interfaces_not_derived_types(store: TypeStore) -> None:

@@ -6,8 +6,10 @@ and .action files under ``interfaces/`` and are parsed and registered when the s
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import functools
+import threading
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -73,6 +75,21 @@ _HEADER_LE = b"\x00\x01"
 _HEADER_BE = b"\x00\x00"
 
 
+@dataclasses.dataclass(frozen=True)
+class _FieldPlan:
+    """How to make one field's default: a constant, or (``fresh``) a factory called each time."""
+
+    key: str
+    desc: Any
+    fresh: bool
+    default: Any
+
+
+def _repeat(value: Any, count: int) -> list[Any]:
+    """Return a list of ``count`` copies of an immutable value."""
+    return [value] * count
+
+
 def _base_default(base: str) -> Any:
     """Return the ROS default of a base type: 0, 0.0, False or ''."""
     if base in ("string", "wstring"):
@@ -103,6 +120,7 @@ class TypeStore:
             self._rb.register(parsed.typesdict)
         except TypesysError as exc:
             raise DefinitionError(f"cannot register interface types: {exc}") from exc
+        self._plans: dict[str, tuple[_FieldPlan, ...]] = {}
         self._texts = dict(parsed.texts)
         self._defaults: dict[str, Mapping[str, Any]] = {**_STORE_DEFAULTS, **parsed.defaults}
         self._kinds = self._collect_kinds(parsed)
@@ -353,50 +371,79 @@ class TypeStore:
 
     # -- instances --------------------------------------------------------------------------
 
-    def _default_value(self, desc: Any) -> Any:
-        """Return a fresh default value for a field descriptor."""
+    def _default_maker(self, name: str, fname: str, desc: Any) -> tuple[bool, Any]:
+        """Return ``(fresh, default)``: a constant default, or a factory of fresh ones."""
+        written = self._defaults.get(name, {})
+        if fname in written:
+            value = _written_default(desc, written[fname])
+            if isinstance(value, np.ndarray):
+                return True, value.copy
+            return False, value
         node = desc[0]
         if node == Nodetype.BASE:
-            return _base_default(desc[1][0])
+            return False, _base_default(desc[1][0])
         if node == Nodetype.NAME:
-            return self.new(desc[1])
+            return True, functools.partial(self._build, desc[1])
         (inner_node, inner), size = desc[1]
         if inner_node == Nodetype.BASE and inner[0] in NUMPY_DTYPES:
             dtype = NUMPY_DTYPES[inner[0]]
-            return np.zeros(size, dtype) if node == Nodetype.ARRAY else np.empty(0, dtype)
+            if node == Nodetype.ARRAY:
+                return True, functools.partial(np.zeros, size, dtype)
+            return True, functools.partial(np.empty, 0, dtype)
         if node == Nodetype.SEQUENCE:
-            return []
+            return True, list
         if inner_node == Nodetype.BASE:
-            return [_base_default(inner[0]) for _ in range(size)]
-        return [self.new(inner) for _ in range(size)]
+            return True, functools.partial(_repeat, _base_default(inner[0]), size)
+        return True, functools.partial(self._build_many, inner, size)
+
+    def _plan(self, name: str) -> tuple[_FieldPlan, ...]:
+        """Return how to build each field of message type ``name``, computed once."""
+        plan = self._plans.get(name)
+        if plan is None:
+            plan = tuple(
+                _FieldPlan(
+                    normalize_fieldname(fname), desc, *self._default_maker(name, fname, desc)
+                )
+                for fname, desc in self._raw_fields(name)
+            )
+            # Same result whichever thread gets here first, so a race only repeats work.
+            self._plans[name] = plan
+        return plan
+
+    def _build(self, name: str) -> Any:
+        """Return a message of a known type with every field at its default."""
+        values = {p.key: p.default() if p.fresh else p.default for p in self._plan(name)}
+        return self._rb.types[name](**values)
+
+    def _build_many(self, name: str, count: int) -> list[Any]:
+        """Return ``count`` default messages of type ``name``."""
+        return [self._build(name) for _ in range(count)]
 
     def new(self, name: str, /, **fields: Any) -> Any:
         """Return a message of type ``name`` with ROS defaults, then ``fields`` set on it.
 
         Defaults are 0, 0.0, False, '', empty sequences, nested defaults, zero-filled fixed
         arrays and any default the definition writes (``Quaternion.w`` is 1.0). Numeric
-        array values given as lists become numpy arrays.
+        array values given as lists (or bytes, for uint8 arrays) become numpy arrays.
         """
         name = self._message_name(name)
-        cls = self._rb.types[name]
-        written = self._defaults.get(name, {})
-        values: dict[str, Any] = {}
-        for fname, desc in self._raw_fields(name):
-            key = normalize_fieldname(fname)
-            if fname in written:
-                values[key] = _written_default(desc, written[fname])
-            else:
-                values[key] = self._default_value(desc)
-        for key, value in fields.items():
-            if key not in values or key == hashing.EMPTY_MEMBER[0]:
-                valid = ", ".join(k for k in values if k != hashing.EMPTY_MEMBER[0]) or "none"
-                raise FieldError(key, name, f"no such field; valid fields: {valid}")
-            values[key] = value
-        for fname, desc in self._raw_fields(name):
-            key = normalize_fieldname(fname)
-            if key in fields:
-                values[key] = _convert_array(desc, values[key])
-        return cls(**values)
+        plan = self._plan(name)
+        values = {p.key: p.default() if p.fresh else p.default for p in plan}
+        if fields:
+            matched = 0
+            for p in plan:
+                if p.key in fields:
+                    try:
+                        values[p.key] = _convert_array(p.desc, fields[p.key])
+                    except (TypeError, ValueError) as exc:
+                        raise FieldError(p.key, name, str(exc)) from exc
+                    matched += 1
+            if matched != len(fields) or hashing.EMPTY_MEMBER[0] in fields:
+                known = {p.key for p in plan} - {hashing.EMPTY_MEMBER[0]}
+                wrong = next(k for k in fields if k not in known)
+                valid = ", ".join(p.key for p in plan if p.key in known) or "none"
+                raise FieldError(wrong, name, f"no such field; valid fields: {valid}")
+        return self._rb.types[name](**values)
 
     # -- CDR --------------------------------------------------------------------------------
 
@@ -495,6 +542,8 @@ def _convert_array(desc: Any, value: Any) -> Any:
     dtype = NUMPY_DTYPES[inner[0]]
     if isinstance(value, np.ndarray) and value.dtype == dtype:
         array = value
+    elif isinstance(value, bytes | bytearray | memoryview) and dtype is np.uint8:
+        array = np.frombuffer(value, dtype=np.uint8).copy()
     else:
         array = np.asarray(value, dtype=dtype)
     if array.ndim != 1:
@@ -549,6 +598,16 @@ def _type_spelling(desc: Any, package: str) -> str:
 
 
 @functools.lru_cache(maxsize=1)
+def _bundled_store() -> TypeStore:
+    """Build the store of bundled interfaces (once; the result is cached)."""
+    return TypeStore()
+
+
+# Two threads asking at start-up must get one store, or their message classes would differ.
+_BUILD_LOCK = threading.Lock()
+
+
 def default_store() -> TypeStore:
     """Return the process-wide store of bundled interfaces, built on first use."""
-    return TypeStore()
+    with _BUILD_LOCK:
+        return _bundled_store()

@@ -146,6 +146,8 @@ def _field_value(store: TypeStore, desc: Any, value: Any, path: str, owner: str)
     (inner_node, inner), size = desc[1]
     if isinstance(value, np.ndarray):
         value = value.tolist()
+    elif isinstance(value, bytes | bytearray) and inner_node == Nodetype.BASE:
+        value = list(value)
     if not isinstance(value, list | tuple):
         raise FieldError(path, owner, f"expected a list, got {describe(value)}")
     if node == Nodetype.ARRAY and len(value) != size:
