@@ -198,3 +198,16 @@ def test_a_missing_file_is_named(tmp_path: Path) -> None:
     missing = tmp_path / "nowhere.urdf"
     with pytest.raises(DescriptionFileError, match=r"nowhere\.urdf: cannot read the URDF file"):
         load_urdf(missing)
+
+
+def test_prefix_reaches_every_name_of_the_simulation_urdf() -> None:
+    urdf = parse_urdf(expand("ar_gazebo.urdf.xacro", (("ar_model", "mk1"), ("tf_prefix", "r_"))))
+    assert set(urdf.links) == {"world"} | {f"r_{n}" for n in LINKS + GRIPPER_LINKS}
+    assert all(name.startswith("r_") for name in urdf.joints)
+    jaw2 = urdf.joints["r_gripper_jaw2_joint"]
+    assert jaw2.mimic is not None and jaw2.mimic.joint == "r_gripper_jaw1_joint"
+    control = [j.name for s in urdf.ros2_control for j in s.joints]
+    assert control == [f"r_{j}" for j in ARM] + ["r_gripper_jaw1_joint", "r_gripper_jaw2_joint"]
+    assert urdf.control_joint("r_gripper_jaw2_joint").params["mimic"] == "r_gripper_jaw1_joint"
+    assert {s.hardware_params["tf_prefix"] for s in urdf.ros2_control} == {"r_"}
+    assert urdf.gazebo_plugins[0].namespace == ""

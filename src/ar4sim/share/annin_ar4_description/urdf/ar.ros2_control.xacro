@@ -2,7 +2,7 @@
 <!-- The ros2_control system of the AR4 arm: six joints commanded in position and velocity. -->
 <robot xmlns:xacro="http://www.ros.org/wiki/xacro">
 
-  <xacro:macro name="ar_ros2_control_joint" params="name limits offsets">
+  <xacro:macro name="ar_ros2_control_joint" params="tf_prefix name limits offsets">
     <joint name="${tf_prefix}${name}">
       <command_interface name="position">
         <param name="min">${limits[name].min}</param>
@@ -36,12 +36,18 @@
         <param name="velocity_control_enabled">${driver.velocity_control_enabled}</param>
         <param name="tf_prefix">${tf_prefix}</param>
       </hardware>
-      <xacro:ar_ros2_control_joint name="joint_1" limits="${config.joint_limits}" offsets="${offsets}"/>
-      <xacro:ar_ros2_control_joint name="joint_2" limits="${config.joint_limits}" offsets="${offsets}"/>
-      <xacro:ar_ros2_control_joint name="joint_3" limits="${config.joint_limits}" offsets="${offsets}"/>
-      <xacro:ar_ros2_control_joint name="joint_4" limits="${config.joint_limits}" offsets="${offsets}"/>
-      <xacro:ar_ros2_control_joint name="joint_5" limits="${config.joint_limits}" offsets="${offsets}"/>
-      <xacro:ar_ros2_control_joint name="joint_6" limits="${config.joint_limits}" offsets="${offsets}"/>
+      <xacro:ar_ros2_control_joint tf_prefix="${tf_prefix}"
+        name="joint_1" limits="${config.joint_limits}" offsets="${offsets}"/>
+      <xacro:ar_ros2_control_joint tf_prefix="${tf_prefix}"
+        name="joint_2" limits="${config.joint_limits}" offsets="${offsets}"/>
+      <xacro:ar_ros2_control_joint tf_prefix="${tf_prefix}"
+        name="joint_3" limits="${config.joint_limits}" offsets="${offsets}"/>
+      <xacro:ar_ros2_control_joint tf_prefix="${tf_prefix}"
+        name="joint_4" limits="${config.joint_limits}" offsets="${offsets}"/>
+      <xacro:ar_ros2_control_joint tf_prefix="${tf_prefix}"
+        name="joint_5" limits="${config.joint_limits}" offsets="${offsets}"/>
+      <xacro:ar_ros2_control_joint tf_prefix="${tf_prefix}"
+        name="joint_6" limits="${config.joint_limits}" offsets="${offsets}"/>
     </ros2_control>
   </xacro:macro>
 </robot>

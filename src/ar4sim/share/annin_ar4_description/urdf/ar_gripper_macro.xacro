@@ -3,6 +3,8 @@
      gripper_jaw2_joint mimics gripper_jaw1_joint; its frame is turned half a turn about y, so the
      same stroke moves it the other way. -->
 <robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <!-- the shape and inertial macros -->
+  <xacro:include filename="$(find annin_ar4_description)/urdf/ar_macro.xacro"/>
 
   <xacro:property name="ar_gripper_stroke" value="0.014"/>
 
