@@ -16,9 +16,15 @@ from ar4sim.msgs.values import INT_RANGES
 MAX_ITEMS = 3
 
 
-def base_values(base: str, bound: int) -> st.SearchStrategy[Any]:
+# YAML readers fold some control characters (NEL, for one) into spaces, as ros2 does too.
+PRINTABLE = st.characters(blacklist_categories=("Cc", "Cs"))
+
+
+def base_values(base: str, bound: int, printable: bool = False) -> st.SearchStrategy[Any]:
     if base in ("string", "wstring"):
-        return st.text(max_size=bound or 12)
+        return (
+            st.text(PRINTABLE, max_size=bound or 12) if printable else st.text(max_size=bound or 12)
+        )
     if base == "bool":
         return st.booleans()
     if base == "float32":
@@ -29,14 +35,14 @@ def base_values(base: str, bound: int) -> st.SearchStrategy[Any]:
     return st.integers(low, high)
 
 
-def field_values(store: TypeStore, desc: Any) -> st.SearchStrategy[Any]:
+def field_values(store: TypeStore, desc: Any, printable: bool = False) -> st.SearchStrategy[Any]:
     node = desc[0]
     if node == Nodetype.BASE:
-        return base_values(*desc[1])
+        return base_values(*desc[1], printable=printable)
     if node == Nodetype.NAME:
-        return messages(store, desc[1])
+        return messages(store, desc[1], printable)
     (inner_node, inner), size = desc[1]
-    item = field_values(store, (inner_node, inner))
+    item = field_values(store, (inner_node, inner), printable)
     if node == Nodetype.ARRAY:
         items = st.lists(item, min_size=size, max_size=size)
     else:
@@ -47,10 +53,10 @@ def field_values(store: TypeStore, desc: Any) -> st.SearchStrategy[Any]:
     return items
 
 
-def messages(store: TypeStore, name: str) -> st.SearchStrategy[Any]:
+def messages(store: TypeStore, name: str, printable: bool = False) -> st.SearchStrategy[Any]:
     fields = store.fields(name)
     if not fields:
         return st.just(store.new(name))
     return st.fixed_dictionaries(
-        {normalize_fieldname(f): field_values(store, d) for f, d in fields}
+        {normalize_fieldname(f): field_values(store, d, printable) for f, d in fields}
     ).map(lambda values: store.new(name, **values))

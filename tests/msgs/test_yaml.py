@@ -123,7 +123,7 @@ def test_yaml_text_fills_back_to_the_same_message(data: st.DataObject) -> None:
             ]
         )
     )
-    msg = data.draw(messages(store, name))
+    msg = data.draw(messages(store, name, printable=True))
     text = to_yaml(msg, truncate_length=None)
     assert to_dict(fill_message(store, name, text)) == to_dict(msg)
     assert to_dict(fill_message(store, name, pyyaml.safe_load(text))) == to_dict(msg)
