@@ -12,7 +12,17 @@ import importlib
 import sys
 
 # Verb modules, in the order `--help` lists them. Add a verb by adding its module here.
-VERBS: tuple[str, ...] = ("topic", "service", "action", "node", "param", "interface", "pkg")
+VERBS: tuple[str, ...] = (
+    "launch",
+    "run",
+    "topic",
+    "service",
+    "action",
+    "node",
+    "param",
+    "interface",
+    "pkg",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

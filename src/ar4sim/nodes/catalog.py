@@ -8,6 +8,10 @@ from __future__ import annotations
 from ar4sim.nodes.registry import Executable, ExecutableRegistry
 
 BUILTIN: tuple[Executable, ...] = (
+    Executable("ar4sim_testing", "idle", "ar4sim.launch.testing.idle:main",
+               named_args=("label",), description="wait for shutdown (launch tests, bench)"),
+    Executable("ar4sim_testing", "echo", "ar4sim.launch.testing.echo:main",
+               named_args=("greeting", "count"), description="print argv and named args as JSON"),
 )
 
 

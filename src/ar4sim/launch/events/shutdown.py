@@ -1,0 +1,31 @@
+"""The event that ends a launch."""
+
+from __future__ import annotations
+
+from ar4sim.launch.event import Event
+
+
+class Shutdown(Event):
+    """Asks the launch to stop every process and node, then end.
+
+    `due_to_sigint` marks a shutdown the user asked for (Ctrl-C, SIGTERM), which ends with exit
+    code 0, as does `idle` (nothing left running); any other shutdown ends with a non-zero code.
+    """
+
+    name = "launch.events.Shutdown"
+
+    def __init__(
+        self, *, reason: str = "reason not given", due_to_sigint: bool = False, idle: bool = False
+    ) -> None:
+        self.reason = reason
+        self.due_to_sigint = due_to_sigint
+        self.idle = idle
+
+    @property
+    def is_failure(self) -> bool:
+        """Return whether this shutdown should end the launch with a non-zero code."""
+        return not (self.due_to_sigint or self.idle)
+
+    def describe(self) -> str:
+        """Return `Shutdown(reason=...)`."""
+        return f"Shutdown(reason={self.reason!r})"

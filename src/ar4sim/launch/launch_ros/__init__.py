@@ -1,0 +1,1 @@
+"""The launch_ros API: Node, namespaces, remaps, parameters, package look-ups."""

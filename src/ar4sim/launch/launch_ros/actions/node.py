@@ -1,0 +1,368 @@
+"""`<node pkg= exec=>`: run a ROS node with its name, namespace, parameters and remappings.
+
+The node's command line is built the way launch_ros builds it:
+`EXE [arguments] --ros-args [ros_arguments] -r __node:=NAME -r __ns:=NS
+--params-file FILE … -r FROM:=TO …`, where each parameters dict becomes a temporary YAML file
+keyed by the node's full name (or `/**`). A registered executable runs embedded (a thread of the
+launch's process, sharing its graph) unless the launch runs with `--processes`; an unregistered
+one runs from `<prefix>/lib/<package>/<executable>` as an OS process.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any
+
+from ar4sim.launch.actions.execute_process import ExecuteProcess
+from ar4sim.launch.errors import NodeResolutionError
+from ar4sim.launch.frontend.expose import expose_action
+from ar4sim.launch.launch_ros.actions.push_ros_namespace import ROS_NAMESPACE
+from ar4sim.launch.launch_ros.actions.set_parameter import GLOBAL_PARAMS
+from ar4sim.launch.launch_ros.actions.set_remap import ROS_REMAPS
+from ar4sim.launch.launch_ros.namespaces import (
+    check_namespace,
+    make_namespace_absolute,
+    prefix_namespace,
+)
+from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
+    describe_substitutions,
+    normalize_to_list_of_substitutions,
+)
+from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
+from ar4sim.launch.utilities.split_arguments import split_arguments
+
+if TYPE_CHECKING:
+    from ar4sim.launch.execution.runner import Runner
+    from ar4sim.launch.frontend.entity import Entity
+    from ar4sim.launch.frontend.parser import Parser
+    from ar4sim.launch.launch_context import LaunchContext
+    from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
+    from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+    from ar4sim.nodes.registry import Executable
+
+SomeParameters = Iterable[Any]
+SomeRemapRules = Iterable[tuple[Any, Any]]
+
+
+@expose_action("node")
+class Node(ExecuteProcess):
+    """Run executable `executable` of package `package` as a ROS node."""
+
+    def __init__(
+        self,
+        *,
+        executable: SomeSubstitutionsType,
+        package: SomeSubstitutionsType | None = None,
+        name: SomeSubstitutionsType | None = None,
+        namespace: SomeSubstitutionsType | None = None,
+        exec_name: SomeSubstitutionsType | None = None,
+        parameters: SomeParameters | None = None,
+        remappings: SomeRemapRules | None = None,
+        ros_arguments: Iterable[SomeSubstitutionsType] | None = None,
+        arguments: Iterable[SomeSubstitutionsType] | None = None,
+        named_args: Mapping[str, SomeSubstitutionsType] | None = None,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(cmd=[executable], name=exec_name, **kwargs)
+        self.__package = None if package is None else normalize_to_list_of_substitutions(package)
+        self.__executable = normalize_to_list_of_substitutions(executable)
+        self.__node_name = None if name is None else normalize_to_list_of_substitutions(name)
+        self.__namespace = (
+            None if namespace is None else normalize_to_list_of_substitutions(namespace)
+        )
+        self.__parameters = list(parameters or [])
+        self.__remappings = [
+            (normalize_to_list_of_substitutions(src), normalize_to_list_of_substitutions(dst))
+            for src, dst in (remappings or [])
+        ]
+        self.__ros_arguments = [normalize_to_list_of_substitutions(a) for a in ros_arguments or []]
+        self.__arguments = [normalize_to_list_of_substitutions(a) for a in arguments or []]
+        self.__named_args = {
+            key: normalize_to_list_of_substitutions(value)
+            for key, value in (named_args or {}).items()
+        }
+        self.expanded_node_name: str | None = None
+        """The node's name once visited (None: the executable's default)."""
+        self.expanded_node_namespace: str | None = None
+        """The node's absolute namespace once visited."""
+        self.resolved_argv: list[str] = []
+        """What the executable gets after its own name: arguments and `--ros-args …`."""
+        self.resolved_named_args: dict[str, str] = {}
+
+    # -- front-end ---------------------------------------------------------------------------
+    @classmethod
+    def parse(cls, entity: Entity, parser: Parser) -> Node:
+        """Build from `<node>` with `<param>`, `<remap>`, `<env>` and (seed dialect) `<arg>`."""
+        kwargs = cls.parse_process_attributes(entity, parser)
+        kwargs["package"] = parser.required_text(entity, "pkg")
+        kwargs["executable"] = parser.required_text(entity, "exec")
+        for attr, key in (("name", "name"), ("namespace", "namespace"), ("ns", "namespace")):
+            value = parser.text(entity, attr, optional=True)
+            if value is not None:
+                kwargs[key] = value
+        for attr, key in (("args", "arguments"), ("ros_args", "ros_arguments")):
+            value = parser.text(entity, attr, optional=True)
+            if value is not None:
+                kwargs[key] = split_arguments(value)
+        parameters = [_parse_param(item, parser) for item in entity.get_children("param")]
+        if parameters:
+            kwargs["parameters"] = parameters
+        remaps = []
+        for remap in entity.get_children("remap"):
+            remaps.append((parser.required_text(remap, "from"), parser.required_text(remap, "to")))
+            remap.assert_entity_completely_parsed()
+        if remaps:
+            kwargs["remappings"] = remaps
+        named: dict[str, SomeSubstitutionsType] = {}
+        for arg in entity.get_children("arg"):
+            key = arg.get_attr("name")
+            if key in named:
+                raise arg.error(f"<node> has two <arg name='{key}'>")
+            named[key] = parser.required_text(arg, "value")
+            arg.assert_entity_completely_parsed()
+        if named:
+            kwargs["named_args"] = named
+        return cls(**kwargs)
+
+    # -- description -------------------------------------------------------------------------
+    @property
+    def node_package(self) -> list[Any] | None:
+        """Return the package, as substitutions."""
+        return self.__package
+
+    @property
+    def node_executable(self) -> list[Any]:
+        """Return the executable, as substitutions."""
+        return self.__executable
+
+    @property
+    def node_name(self) -> list[Any] | None:
+        """Return the node name given, as substitutions (None: the executable's default)."""
+        return self.__node_name
+
+    @property
+    def node_namespace(self) -> list[Any] | None:
+        """Return the namespace given, as substitutions (None: the pushed one, or '/')."""
+        return self.__namespace
+
+    def describe(self) -> str:
+        """Return `Node(package=…, executable=…, name=…, namespace=…)`."""
+        return self.describe_in_namespace(None)
+
+    def describe_in_namespace(self, pushed: str | None) -> str:
+        """Describe the node as it would be named under the (plain text) pushed namespace."""
+        parts = [
+            f"package={_describe(self.__package)}",
+            f"executable={_describe(self.__executable)}",
+        ]
+        if self.__node_name is not None:
+            parts.append(f"name={_describe(self.__node_name)}")
+        own = _plain(self.__namespace)
+        if self.__namespace is not None and own is None:
+            parts.append(f"namespace={_describe(self.__namespace)}")
+        else:
+            ns = make_namespace_absolute(prefix_namespace(pushed, own))
+            parts.append(f"namespace={ns!r}")
+        if self.__named_args:
+            args = ", ".join(f"{k}={_describe(v)}" for k, v in self.__named_args.items())
+            parts.append(f"args={{{args}}}")
+        elif self.__arguments:
+            parts.append(f"arguments=[{', '.join(_describe(a) for a in self.__arguments)}]")
+        return f"Node({', '.join(parts)})"
+
+    # -- running -----------------------------------------------------------------------------
+    def _registered(
+        self, context: LaunchContext, package: str, executable: str
+    ) -> Executable | None:
+        assert context.runtime is not None
+        registry = context.runtime.registry
+        if (package, executable) in registry:
+            return registry.get(package, executable)
+        return None
+
+    def perform_command(self, context: LaunchContext) -> list[str]:
+        """Evaluate name, namespace, parameters and remaps; return the node's command line."""
+        package = "" if self.__package is None else perform_substitutions(context, self.__package)
+        executable = perform_substitutions(context, self.__executable)
+        self.package_name, self.executable_name = package, executable
+        where = self.source_location or self.describe()
+        if self.__node_name is not None:
+            self.expanded_node_name = perform_substitutions(context, self.__node_name)
+            if not self.expanded_node_name or "/" in self.expanded_node_name:
+                raise NodeResolutionError(
+                    f"{where}: node name '{self.expanded_node_name}' is not valid (no '/', "
+                    "not empty)"
+                )
+        own_ns = (
+            None if self.__namespace is None else perform_substitutions(context, self.__namespace)
+        )
+        base_ns = context.launch_configurations.get(ROS_NAMESPACE)
+        self.expanded_node_namespace = check_namespace(
+            make_namespace_absolute(prefix_namespace(base_ns, own_ns)), where
+        )
+        argv = [perform_substitutions(context, a) for a in self.__arguments]
+        argv.append("--ros-args")
+        argv.extend(perform_substitutions(context, a) for a in self.__ros_arguments)
+        if self.expanded_node_name is not None:
+            argv += ["-r", f"__node:={self.expanded_node_name}"]
+        if self.expanded_node_namespace != "/":
+            argv += ["-r", f"__ns:={self.expanded_node_namespace}"]
+        argv += self._parameter_arguments(context)
+        remaps = list(context.launch_configurations.get(ROS_REMAPS, []))
+        remaps += [
+            (perform_substitutions(context, s), perform_substitutions(context, d))
+            for s, d in self.__remappings
+        ]
+        for src, dst in remaps:
+            argv += ["-r", f"{src}:={dst}"]
+        self.resolved_argv = argv
+        self.resolved_named_args = {
+            k: perform_substitutions(context, v) for k, v in self.__named_args.items()
+        }
+        entry = self._registered(context, package, executable)
+        self._entry = entry
+        if entry is not None:
+            self._check_named_args(entry, where)
+            if context.runtime is not None and context.runtime.options.processes:
+                named = [f"--named-arg={k}:={v}" for k, v in self.resolved_named_args.items()]
+                return [sys.executable, "-m", "ar4sim", "run", *named, package, executable, *argv]
+            return [executable, *argv]
+        if self.__named_args:
+            raise NodeResolutionError(
+                f"{where}: <arg> children are handed to registered executables only, and "
+                f"'{executable}' of package '{package}' is not registered"
+            )
+        return [self._find_installed(context, package, executable, where), *argv]
+
+    def _check_named_args(self, entry: Executable, where: str) -> None:
+        unknown = sorted(set(self.resolved_named_args) - set(entry.named_args))
+        if unknown:
+            accepted = ", ".join(entry.named_args) or "(none)"
+            node = self.expanded_node_name or entry.name
+            raise NodeResolutionError(
+                f"{where}: node '{node}' ({entry.package}/{entry.name}) got unknown argument(s) "
+                f"{', '.join(unknown)}; it accepts: {accepted}"
+            )
+
+    def _find_installed(
+        self, context: LaunchContext, package: str, executable: str, where: str
+    ) -> str:
+        from ar4sim.packages.index import PackageNotFoundError, get_package_prefix
+
+        assert context.runtime is not None
+        registry = context.runtime.registry
+        try:
+            prefix = get_package_prefix(package, context.environment)
+        except PackageNotFoundError:
+            prefix = None
+        if prefix is not None:
+            candidate = prefix / "lib" / package / executable
+            if candidate.is_file() and os.access(candidate, os.X_OK):
+                return str(candidate)
+        try:
+            registry.get(package, executable)
+        except LookupError as exc:
+            raise NodeResolutionError(f"{where}: {exc}") from exc
+        raise NodeResolutionError(f"{where}: executable '{executable}' of '{package}' not found")
+
+    def _parameter_arguments(self, context: LaunchContext) -> list[str]:
+        from ar4sim.launch.launch_ros.parameter_descriptions.parameter_file import ParameterFile
+        from ar4sim.launch.launch_ros.parameters import (
+            evaluate_parameter_dict,
+            params_file_path,
+            write_params_file,
+        )
+
+        if self.expanded_node_name is not None:
+            key = self.expanded_node_namespace.rstrip("/") + "/" + self.expanded_node_name  # type: ignore[union-attr]
+        else:
+            key = "/**"
+        args: list[str] = []
+        global_params = context.launch_configurations.get(GLOBAL_PARAMS, [])
+        if global_params:
+            args += ["--params-file", write_params_file("/**", dict(global_params))]
+        for entry in self.__parameters:
+            if isinstance(entry, Mapping):
+                args += [
+                    "--params-file",
+                    write_params_file(key, evaluate_parameter_dict(context, entry)),
+                ]
+            elif isinstance(entry, ParameterFile):
+                args += ["--params-file", entry.evaluate(context)]
+            else:
+                args += ["--params-file", params_file_path(context, entry)]
+        return args
+
+    def default_process_name(self, cmd: list[str]) -> str:
+        """Return the executable's name, as ros2 launch names node processes."""
+        return getattr(self, "executable_name", None) or super().default_process_name(cmd)
+
+    def make_runner(
+        self, context: LaunchContext, cmd: list[str], cwd: str | None, env: dict[str, str]
+    ) -> Runner:
+        """Return an embedded node for a registered executable, else an OS process."""
+        entry = getattr(self, "_entry", None)
+        runtime = context.runtime
+        if entry is None or runtime is None or runtime.options.processes:
+            return super().make_runner(context, cmd, cwd, env)
+        from ar4sim.launch.execution.embedded_node import EmbeddedNode
+        from ar4sim.nodes.registry import RunContext
+
+        main = entry.load()
+        run_context = RunContext(
+            argv=list(self.resolved_argv),
+            graph=runtime.graph(),
+            named_args=dict(self.resolved_named_args),
+        )
+        return EmbeddedNode(
+            main,
+            run_context,
+            name=self.process_name or entry.name,
+            stdout=runtime.stdout_router,
+            stderr=runtime.stderr_router,
+        )
+
+    def execute(self, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
+        """Resolve the node and start it (embedded or as a process)."""
+        return super().execute(context)
+
+
+def _describe(subs: list[Any] | None) -> str:
+    return "None" if subs is None else describe_substitutions(subs)
+
+
+def _plain(subs: list[Any] | None) -> str | None:
+    from ar4sim.launch.substitutions.text_substitution import TextSubstitution
+
+    if subs is None:
+        return None
+    if all(isinstance(s, TextSubstitution) for s in subs):
+        return "".join(s.text for s in subs)
+    return None
+
+
+def _parse_param(entity: Entity, parser: Parser) -> Any:
+    """Return one `<param>`: `{name: value}`, a nested group, or a ParameterFile (`from=`)."""
+    from ar4sim.launch.launch_ros.parameter_descriptions.parameter_file import ParameterFile
+
+    source = parser.text(entity, "from", optional=True)
+    if source is not None:
+        allow = entity.get_attr("allow_substs", data_type=bool, optional=True)
+        entity.assert_entity_completely_parsed()
+        return ParameterFile(source, allow_substs=bool(allow))
+    name = entity.get_attr("name")
+    nested = entity.get_children("param")
+    if nested:
+        group: dict[str, Any] = {}
+        for child in nested:
+            value = _parse_param(child, parser)
+            if isinstance(value, ParameterFile):
+                raise child.error("a nested <param> cannot read a file (from=)")
+            group.update(value)
+        entity.assert_entity_completely_parsed()
+        return {name: group}
+    value = parser.value(entity, "value")
+    entity.assert_entity_completely_parsed()
+    return {name: value}
