@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
 import mujoco
 
 from ar4sim.description.mjspec import RobotInSpec, attach_robot
+from ar4sim.packages.index import get_package_share_directory
 
 from .ar4_files import gazebo_urdf, srdf
 
@@ -17,6 +19,14 @@ class At:
 
     position: tuple[float, float, float]
     quaternion: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+
+
+def empty_world_gravity_z() -> float:
+    """Return the z gravity (m/s²) of the shipped empty.world."""
+    path = get_package_share_directory("annin_ar4_gazebo") / "worlds" / "empty.world"
+    text = ET.parse(path).getroot().findtext("world/gravity")
+    assert text is not None, f"{path} has no <gravity>"
+    return float(text.split()[2])
 
 
 def world_spec(gravity_z: float) -> mujoco.MjSpec:

@@ -16,7 +16,7 @@ from ar4sim.description.mjspec import add_robot_to_spec, attach_robot, robot_spe
 from ar4sim.description.urdf import parse_urdf
 
 from .ar4_files import expand, gazebo_urdf, srdf
-from .mujoco_rig import At, set_joint, two_arms, world_spec
+from .mujoco_rig import At, empty_world_gravity_z, set_joint, two_arms, world_spec
 
 ARM = [f"joint_{i}" for i in range(1, 7)]
 UPRIGHT = {"joint_1": 0.3, "joint_2": -0.087, "joint_3": -1.4, "joint_4": 0.5, "joint_5": 0.4,
@@ -78,8 +78,10 @@ def test_velocity_only_joint_gets_a_velocity_servo() -> None:
     assert tuple(m.actuator_ctrlrange[a.id]) == (-1.0472, 1.0472)
 
 
-def test_two_arms_without_gravity_stay_put_for_a_minute() -> None:
-    _, m, d, left, right = two_arms(gravity_z=0.0)
+def test_two_arms_in_the_empty_world_stay_put_for_a_minute() -> None:
+    gravity_z = empty_world_gravity_z()
+    assert gravity_z == 0.0
+    _, m, d, left, right = two_arms(gravity_z)
     assert left.root_body == "left/base_link" and right.root_body == "right/base_link"
     mujoco.mj_forward(m, d)
     assert d.ncon == 0, "the arms touch themselves or each other at home"

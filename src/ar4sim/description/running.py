@@ -47,7 +47,7 @@ def copy_state_by_name(
             da:da + _DOF_SIZE[kind]
         ]
         copied.append(name)
-    for a in range(old_model.nu if old_model.nu == old_model.nactuator else old_model.nactuator):
+    for a in range(old_model.nactuator):
         name = mujoco.mj_id2name(old_model, mujoco.mjtObj.mjOBJ_ACTUATOR, a)
         b = mujoco.mj_name2id(new_model, mujoco.mjtObj.mjOBJ_ACTUATOR, name) if name else -1
         if b < 0:
