@@ -1,1 +1,82 @@
 """The node graph: Context, Node, topics, services, actions, parameters, clock, executors."""
+
+from ar4sim.graph.callback_groups import (
+    CallbackGroup,
+    MutuallyExclusiveCallbackGroup,
+    ReentrantCallbackGroup,
+)
+from ar4sim.graph.clock import Clock, ClockType, Duration, Time
+from ar4sim.graph.context import Context
+from ar4sim.graph.errors import (
+    ActionError,
+    ContextClosedError,
+    GraphError,
+    InvalidQoSError,
+    ServiceCallError,
+    ServiceTimeoutError,
+)
+from ar4sim.graph.executors import Executor, MultiThreadedExecutor, SingleThreadedExecutor
+from ar4sim.graph.future import Future
+from ar4sim.graph.node import Node
+from ar4sim.graph.parameters import Parameter, ParameterDescriptor, SetResult
+from ar4sim.graph.publisher import Publisher
+from ar4sim.graph.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    LivelinessPolicy,
+    QoSPresetProfiles,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_action_status_default,
+    qos_profile_default,
+    qos_profile_latched,
+    qos_profile_parameter_events,
+    qos_profile_sensor_data,
+    qos_profile_services_default,
+    qos_profile_system_default,
+)
+from ar4sim.graph.rate import Rate
+from ar4sim.graph.subscription import Subscription
+from ar4sim.graph.timer import Timer
+
+__all__ = [
+    "ActionError",
+    "CallbackGroup",
+    "Clock",
+    "ClockType",
+    "Context",
+    "ContextClosedError",
+    "DurabilityPolicy",
+    "Duration",
+    "Executor",
+    "Future",
+    "GraphError",
+    "HistoryPolicy",
+    "InvalidQoSError",
+    "LivelinessPolicy",
+    "MultiThreadedExecutor",
+    "MutuallyExclusiveCallbackGroup",
+    "Node",
+    "Parameter",
+    "ParameterDescriptor",
+    "Publisher",
+    "QoSPresetProfiles",
+    "QoSProfile",
+    "Rate",
+    "ReentrantCallbackGroup",
+    "ReliabilityPolicy",
+    "ServiceCallError",
+    "ServiceTimeoutError",
+    "SetResult",
+    "SingleThreadedExecutor",
+    "Subscription",
+    "Time",
+    "Timer",
+    "qos_profile_action_status_default",
+    "qos_profile_default",
+    "qos_profile_latched",
+    "qos_profile_parameter_events",
+    "qos_profile_sensor_data",
+    "qos_profile_services_default",
+    "qos_profile_system_default",
+]

@@ -1,0 +1,178 @@
+"""Context: this process's place in the graph (one Zenoh session, its domain, its nodes).
+
+A Context is passed to every node, never looked up globally; a process normally has one.
+"""
+
+from __future__ import annotations
+
+import atexit
+import itertools
+import logging
+import os
+import threading
+import weakref
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+from ar4sim.graph.errors import ContextClosedError, GraphError
+from ar4sim.graph.intra_process import IntraProcessBus
+from ar4sim.graph.introspection import GraphView
+from ar4sim.graph.liveliness import EntityKind, EntityToken
+from ar4sim.graph.ros_args import RosArgs, parse_ros_args
+from ar4sim.graph.transport import TransportSettings, open_session
+
+if TYPE_CHECKING:
+    from ar4sim.graph.node import Node
+    from ar4sim.msgs import TypeStore
+
+DOMAIN_ENV = "ROS_DOMAIN_ID"
+_log = logging.getLogger("ar4sim.graph")
+
+
+def _domain_from_env() -> int:
+    text = os.environ.get(DOMAIN_ENV, "").strip()
+    if not text:
+        return 0
+    if not text.isdigit() or not 0 <= int(text) <= 232:
+        raise GraphError(f"{DOMAIN_ENV}={text!r} is not a domain id (an integer 0..232)")
+    return int(text)
+
+
+def _close_at_exit(ref: weakref.ReferenceType[Context]) -> None:
+    context = ref()
+    if context is not None:
+        context.close()
+
+
+class Context:
+    """One process's session on the graph of a domain.
+
+    `domain_id` defaults to `ROS_DOMAIN_ID` (else 0). `router_endpoint` (default
+    `AR4SIM_ROUTER`, else `tcp/127.0.0.1:7447`) is where processes of this host meet;
+    `listen_all_interfaces` (default `AR4SIM_LISTEN_ALL`) opens it beyond loopback. `args` are
+    global ROS arguments (`--ros-args ...`) applied to every node, as `rclpy.init(args=...)`.
+    """
+
+    def __init__(
+        self,
+        domain_id: int | None = None,
+        *,
+        router_endpoint: str | None = None,
+        listen_all_interfaces: bool | None = None,
+        args: Sequence[str] | None = None,
+        store: TypeStore | None = None,
+    ) -> None:
+        if domain_id is None:
+            domain_id = _domain_from_env()
+        if isinstance(domain_id, bool) or not isinstance(domain_id, int) or domain_id < 0:
+            raise GraphError(f"domain_id must be an integer >= 0, got {domain_id!r}")
+        self.domain_id = domain_id
+        self.global_args: RosArgs = parse_ros_args(list(args or []))
+        self.settings = TransportSettings.from_env(router_endpoint, listen_all_interfaces)
+        self.session, self.holds_router = open_session(self.settings)
+        self.zid = str(self.session.info.zid())
+        self._store = store
+        self._store_lock = threading.Lock()
+        self._ids = itertools.count(0)
+        self._bus = IntraProcessBus()
+        self._local_gids: set[bytes] = set()
+        self._nodes: list[Node] = []
+        self._lock = threading.Lock()
+        self._closed = False
+        self.duplicate_node_names = 0
+        self.graph = GraphView(domain_id)
+        self.graph.add_listener(self._on_graph_change)
+        self.graph.start(self.session)
+        atexit.register(_close_at_exit, weakref.ref(self))
+
+    # -- pieces nodes use ----------------------------------------------------------------------
+
+    @property
+    def store(self) -> TypeStore:
+        """Return the message type store (built on first use)."""
+        if self._store is None:
+            with self._store_lock:
+                if self._store is None:
+                    from ar4sim.msgs import default_store
+
+                    self._store = default_store()
+        return self._store
+
+    def next_id(self) -> int:
+        """Return a fresh node or entity id (one counter for both, as rmw_zenoh)."""
+        return next(self._ids)
+
+    def declare_token(self, token: EntityToken) -> Any:
+        """Declare `token`'s liveliness key; return the Zenoh token."""
+        self._check_open()
+        return self.session.liveliness().declare_token(token.key())
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise ContextClosedError("the Context is closed; create a new one")
+
+    def _add_node(self, node: Node) -> None:
+        with self._lock:
+            self._check_open()
+            self._nodes.append(node)
+
+    def _remove_node(self, node: Node) -> None:
+        with self._lock:
+            if node in self._nodes:
+                self._nodes.remove(node)
+
+    def _warn_duplicate(self, fq_name: str) -> None:
+        self.duplicate_node_names += 1
+        _log.warning(
+            "a node named %s is already in the graph of domain %d; names should be unique "
+            "(%d duplicate node names seen by this process)",
+            fq_name,
+            self.domain_id,
+            self.duplicate_node_names,
+        )
+
+    def _on_graph_change(self, token: EntityToken, alive: bool) -> None:
+        # A node of another process that takes a name of ours: warn here too, as ROS does.
+        if not alive or token.kind != EntityKind.NODE or token.zid == self.zid:
+            return
+        with self._lock:
+            ours = [n.get_fully_qualified_name() for n in self._nodes]
+        if token.node_fqn in ours:
+            self._warn_duplicate(token.node_fqn)
+
+    # -- life ----------------------------------------------------------------------------------
+
+    @property
+    def closed(self) -> bool:
+        """Return whether `close` was called."""
+        return self._closed
+
+    def ok(self) -> bool:
+        """Return True while the context is open (rclpy's `ok`)."""
+        return not self._closed
+
+    def nodes(self) -> list[Node]:
+        """Return the nodes of this context."""
+        with self._lock:
+            return list(self._nodes)
+
+    def close(self) -> None:
+        """Destroy every node and close the session (idempotent)."""
+        with self._lock:
+            if self._closed:
+                return
+            nodes = list(self._nodes)
+        for node in nodes:
+            node.destroy_node()
+        with self._lock:
+            self._closed = True
+        self.graph.stop()
+        self.session.close()
+
+    shutdown = close
+
+    def __enter__(self) -> Context:
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        self.close()

@@ -1,0 +1,272 @@
+"""The graph as every process sees it: nodes and endpoints from rmw_zenoh liveliness tokens.
+
+`Context.graph` keeps the tokens of its domain (this process, other processes, real ROS 2 nodes
+with rmw_zenoh) and answers `ros2 node/topic/service/action list|info` questions; `wait_for`
+blocks until a condition on the graph holds or a timeout passes.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from ar4sim.graph.liveliness import PREFIX, EntityKind, EntityToken
+from ar4sim.graph.qos import QoSProfile
+
+_ACTION_INFIX = "/_action/"
+_ACTION_SUFFIX = "/_action/feedback"
+_FEEDBACK_TYPE_SUFFIX = "_FeedbackMessage"
+
+
+@dataclass(frozen=True)
+class Endpoint:
+    """A publisher, subscription, service server or client of one node."""
+
+    node: str
+    kind: EntityKind
+    name: str
+    type_name: str
+    type_hash: str
+    qos: QoSProfile | None
+    zid: str
+
+
+@dataclass
+class NodeInfo:
+    """What `ros2 node info` shows for one node."""
+
+    name: str
+    namespace: str
+    zid: str
+    publishers: list[Endpoint] = field(default_factory=list)
+    subscriptions: list[Endpoint] = field(default_factory=list)
+    services: list[Endpoint] = field(default_factory=list)
+    clients: list[Endpoint] = field(default_factory=list)
+
+    @property
+    def fully_qualified_name(self) -> str:
+        """Return e.g. `/left/controller_manager`."""
+        return f"{self.namespace.rstrip('/')}/{self.name}"
+
+
+def _endpoint(token: EntityToken) -> Endpoint:
+    return Endpoint(
+        node=token.node_fqn,
+        kind=token.kind,
+        name=token.topic,
+        type_name=token.type_name,
+        type_hash=token.type_hash,
+        qos=token.qos,
+        zid=token.zid,
+    )
+
+
+class GraphView:
+    """Live picture of one domain, fed by a liveliness subscriber (thread-safe)."""
+
+    def __init__(self, domain_id: int) -> None:
+        self.domain_id = domain_id
+        self._tokens: dict[str, EntityToken] = {}
+        self._changed = threading.Condition()
+        self._listeners: tuple[Callable[[EntityToken, bool], None], ...] = ()
+        self._subscriber: Any = None
+        self.malformed_tokens = 0
+
+    @property
+    def key_expr(self) -> str:
+        """Return the liveliness key this view watches."""
+        return f"{PREFIX}/{self.domain_id}/**"
+
+    def start(self, session: Any) -> None:
+        """Watch the domain's tokens, present ones included."""
+        self._subscriber = session.liveliness().declare_subscriber(
+            self.key_expr, self._on_sample, history=True
+        )
+
+    def stop(self) -> None:
+        """Stop watching."""
+        if self._subscriber is not None:
+            self._subscriber.undeclare()
+            self._subscriber = None
+
+    def add_listener(self, listener: Callable[[EntityToken, bool], None]) -> None:
+        """Call `listener(token, alive)` for each token that appears or disappears."""
+        self._listeners = (*self._listeners, listener)
+
+    def _on_sample(self, sample: Any) -> None:
+        import zenoh
+
+        key = str(sample.key_expr)
+        alive = sample.kind == zenoh.SampleKind.PUT
+        token = EntityToken.parse(key)
+        if token is None:
+            self.malformed_tokens += 1
+            return
+        with self._changed:
+            if alive:
+                self._tokens[key] = token
+            else:
+                self._tokens.pop(key, None)
+            self._changed.notify_all()
+        for listener in self._listeners:
+            try:
+                listener(token, alive)
+            except Exception:  # a listener's bug must not stop discovery
+                import logging
+
+                logging.getLogger("ar4sim.graph").exception("graph listener raised")
+
+    # -- queries ---------------------------------------------------------------------------------
+
+    def tokens(self) -> list[EntityToken]:
+        """Return every live token."""
+        with self._changed:
+            return list(self._tokens.values())
+
+    def nodes(self) -> list[NodeInfo]:
+        """Return every node with its endpoints, sorted by fully qualified name."""
+        nodes: dict[tuple[str, int], NodeInfo] = {}
+        tokens = self.tokens()
+        for token in tokens:
+            key = (token.zid, token.node_id)
+            if key not in nodes:
+                nodes[key] = NodeInfo(token.node_name, token.namespace, token.zid)
+        for token in tokens:
+            info = nodes[(token.zid, token.node_id)]
+            bucket = {
+                EntityKind.PUBLISHER: info.publishers,
+                EntityKind.SUBSCRIPTION: info.subscriptions,
+                EntityKind.SERVICE: info.services,
+                EntityKind.CLIENT: info.clients,
+            }.get(token.kind)
+            if bucket is not None:
+                bucket.append(_endpoint(token))
+        return sorted(nodes.values(), key=lambda n: (n.fully_qualified_name, n.zid))
+
+    def node_names(self) -> list[str]:
+        """Return the fully qualified names of the nodes (a name used twice appears twice)."""
+        return [n.fully_qualified_name for n in self.nodes()]
+
+    def node(self, fq_name: str) -> NodeInfo | None:
+        """Return the node called `fq_name`, if it is in the graph."""
+        for info in self.nodes():
+            if info.fully_qualified_name == fq_name:
+                return info
+        return None
+
+    def _endpoints(self, kinds: tuple[EntityKind, ...]) -> list[Endpoint]:
+        return [_endpoint(t) for t in self.tokens() if t.kind in kinds]
+
+    def _names_and_types(
+        self, kinds: tuple[EntityKind, ...], include_hidden_actions: bool
+    ) -> dict[str, list[str]]:
+        result: dict[str, set[str]] = {}
+        for endpoint in self._endpoints(kinds):
+            if not include_hidden_actions and _ACTION_INFIX in endpoint.name:
+                continue
+            result.setdefault(endpoint.name, set()).add(endpoint.type_name)
+        return {name: sorted(types) for name, types in sorted(result.items())}
+
+    def topics(self, include_actions: bool = False) -> dict[str, list[str]]:
+        """Return topic name → type names (action topics only if asked)."""
+        return self._names_and_types(
+            (EntityKind.PUBLISHER, EntityKind.SUBSCRIPTION), include_actions
+        )
+
+    def services(self, include_actions: bool = False) -> dict[str, list[str]]:
+        """Return service name → type names (action services only if asked)."""
+        return self._names_and_types((EntityKind.SERVICE, EntityKind.CLIENT), include_actions)
+
+    def actions(self) -> dict[str, list[str]]:
+        """Return action name → action type names, found by their feedback topics."""
+        result: dict[str, set[str]] = {}
+        for endpoint in self._endpoints((EntityKind.PUBLISHER, EntityKind.SUBSCRIPTION)):
+            if endpoint.name.endswith(_ACTION_SUFFIX) and endpoint.type_name.endswith(
+                _FEEDBACK_TYPE_SUFFIX
+            ):
+                action = endpoint.name[: -len(_ACTION_SUFFIX)]
+                result.setdefault(action, set()).add(
+                    endpoint.type_name[: -len(_FEEDBACK_TYPE_SUFFIX)]
+                )
+        return {name: sorted(types) for name, types in sorted(result.items())}
+
+    def _filtered(self, kind: EntityKind, name: str, type_name: str | None) -> list[Endpoint]:
+        return [
+            e
+            for e in self._endpoints((kind,))
+            if e.name == name and (type_name is None or e.type_name == type_name)
+        ]
+
+    def publishers(self, topic: str, type_name: str | None = None) -> list[Endpoint]:
+        """Return the publishers of `topic` (of `type_name` when given)."""
+        return self._filtered(EntityKind.PUBLISHER, topic, type_name)
+
+    def subscriptions(self, topic: str, type_name: str | None = None) -> list[Endpoint]:
+        """Return the subscriptions of `topic` (of `type_name` when given)."""
+        return self._filtered(EntityKind.SUBSCRIPTION, topic, type_name)
+
+    def service_servers(self, service: str, type_name: str | None = None) -> list[Endpoint]:
+        """Return the servers of `service` (of `type_name` when given)."""
+        return self._filtered(EntityKind.SERVICE, service, type_name)
+
+    def service_clients(self, service: str, type_name: str | None = None) -> list[Endpoint]:
+        """Return the clients of `service` (of `type_name` when given)."""
+        return self._filtered(EntityKind.CLIENT, service, type_name)
+
+    def action_servers(self, action: str) -> list[str]:
+        """Return the nodes serving `action` (feedback publishers)."""
+        return sorted({e.node for e in self.publishers(action + _ACTION_SUFFIX)})
+
+    def action_clients(self, action: str) -> list[str]:
+        """Return the nodes that are clients of `action` (feedback subscribers)."""
+        return sorted({e.node for e in self.subscriptions(action + _ACTION_SUFFIX)})
+
+    # -- waiting ---------------------------------------------------------------------------------
+
+    def wait_for(self, condition: Callable[[GraphView], bool], timeout_s: float) -> bool:
+        """Block until `condition(graph)` holds or `timeout_s` passes; return whether it held."""
+        deadline = time.monotonic() + timeout_s
+        with self._changed:
+            while True:
+                if condition(self):
+                    return True
+                remaining = deadline - time.monotonic()
+                if remaining <= 0:
+                    return False
+                self._changed.wait(min(remaining, 0.5))
+
+    def wait_for_node(self, fq_name: str, timeout_s: float) -> bool:
+        """Wait until a node called `fq_name` is in the graph."""
+        return self.wait_for(lambda g: g.node(fq_name) is not None, timeout_s)
+
+    def wait_for_service(
+        self, service: str, timeout_s: float, type_name: str | None = None
+    ) -> bool:
+        """Wait until `service` has a server."""
+        return self.wait_for(lambda g: bool(g.service_servers(service, type_name)), timeout_s)
+
+    def wait_for_publishers(
+        self, topic: str, timeout_s: float, count: int = 1, type_name: str | None = None
+    ) -> bool:
+        """Wait until `topic` has at least `count` publishers."""
+        return self.wait_for(lambda g: len(g.publishers(topic, type_name)) >= count, timeout_s)
+
+    def wait_for_subscriptions(
+        self, topic: str, timeout_s: float, count: int = 1, type_name: str | None = None
+    ) -> bool:
+        """Wait until `topic` has at least `count` subscriptions."""
+        return self.wait_for(lambda g: len(g.subscriptions(topic, type_name)) >= count, timeout_s)
+
+    def wait_for_action_server(self, action: str, timeout_s: float) -> bool:
+        """Wait until `action` has a server (its three services and feedback publisher)."""
+
+        def ready(g: GraphView) -> bool:
+            return bool(g.action_servers(action)) and all(
+                g.service_servers(f"{action}/_action/{s}")
+                for s in ("send_goal", "cancel_goal", "get_result")
+            )
+
+        return self.wait_for(ready, timeout_s)

@@ -1,0 +1,133 @@
+"""Publisher: hands messages to the subscriptions of this process, Zenoh carries them further."""
+
+from __future__ import annotations
+
+import collections
+import itertools
+import threading
+from typing import TYPE_CHECKING, Any
+
+from ar4sim.graph import attachment
+from ar4sim.graph.errors import GraphError
+from ar4sim.graph.keyexpr import data_key
+from ar4sim.graph.liveliness import EntityKind
+from ar4sim.graph.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+if TYPE_CHECKING:
+    from ar4sim.graph.node import Node
+
+
+class Publisher:
+    """Publishes messages of one type on one topic."""
+
+    def __init__(self, node: Node, msg_type: str, topic_name: str, qos: QoSProfile) -> None:
+        import zenoh
+
+        store = node.context.store
+        store.kind(msg_type)  # unknown type: UnknownTypeError naming the valid form
+        self.node = node
+        self.msg_type = msg_type
+        self.topic_name = topic_name
+        self.qos = qos.resolved()
+        self._store = store
+        ctx = node.context
+        self.key = data_key(
+            ctx.domain_id, topic_name, store.dds_type_name(msg_type), store.type_hash(msg_type)
+        )
+        self._token = node._declare_entity_token(
+            EntityKind.PUBLISHER,
+            topic_name,
+            store.dds_type_name(msg_type),
+            store.type_hash(msg_type),
+            self.qos,
+        )
+        self.gid = attachment.gid_for(self._token.key_expr)
+        ctx._local_gids.add(self.gid)
+        self._seq = itertools.count(1)
+        self._cache: collections.deque[Any] | None = (
+            collections.deque(maxlen=self.qos.queue_limit) if self.qos.transient_local else None
+        )
+        reliable = self.qos.reliability == ReliabilityPolicy.RELIABLE
+        reliability = zenoh.Reliability.RELIABLE if reliable else zenoh.Reliability.BEST_EFFORT
+        congestion = (
+            zenoh.CongestionControl.BLOCK
+            if reliable and self.qos.history == HistoryPolicy.KEEP_ALL
+            else zenoh.CongestionControl.DROP
+        )
+        self._remote_matched = False
+        self._matching_listener: Any = None
+        self._zpub: Any
+        if self.qos.transient_local:
+            import zenoh.ext as zext
+
+            self._zpub = zext.declare_advanced_publisher(
+                ctx.session,
+                self.key,
+                reliability=reliability,
+                congestion_control=congestion,
+                allowed_destination=zenoh.Locality.REMOTE,
+                cache=zext.CacheConfig(max_samples=self.qos.depth),
+                publisher_detection=True,
+                sample_miss_detection=(
+                    zext.MissDetectionConfig(heartbeat=None, sporadic_heartbeat=0.5)
+                    if reliable
+                    else None
+                ),
+            )
+            self._remote_matched = True  # the cache must see every sample
+        else:
+            self._zpub = ctx.session.declare_publisher(
+                self.key,
+                reliability=reliability,
+                congestion_control=congestion,
+                allowed_destination=zenoh.Locality.REMOTE,
+            )
+            self._remote_matched = self._zpub.matching_status.matching
+            self._matching_listener = self._zpub.declare_matching_listener(self._on_matching)
+        self._lock = threading.Lock()
+        self._local = ctx._bus.add_publisher(self)
+        self._destroyed = False
+        self.publish_count = 0
+
+    def _on_matching(self, status: Any) -> None:
+        self._remote_matched = status.matching
+
+    def publish(self, msg: Any) -> None:
+        """Send `msg` to every subscription of the topic (raise if it is not `msg_type`)."""
+        declared = getattr(msg, "__msgtype__", None)
+        if declared != self.msg_type:
+            raise GraphError(
+                f"publisher of {self.topic_name} sends {self.msg_type}, got "
+                f"{declared or type(msg).__name__}; build it with "
+                f"store.new({self.msg_type!r})"
+            )
+        if self._destroyed:
+            raise GraphError(f"publisher of {self.topic_name} was destroyed")
+        self.publish_count += 1
+        if self._cache is not None:
+            self._cache.append(msg)
+        for subscription in self._local.subscriptions:
+            subscription._deliver_local(msg, self.msg_type)
+        if self._remote_matched:
+            payload = self._store.serialize(msg, self.msg_type)
+            self._zpub.put(payload, attachment=attachment.encode(next(self._seq), self.gid))
+
+    def latched(self) -> list[Any]:
+        """Return the messages a late transient-local subscriber of this process gets."""
+        return list(self._cache) if self._cache is not None else []
+
+    def get_subscription_count(self) -> int:
+        """Return how many subscriptions of the graph match this publisher (name and type)."""
+        return len(self.node.context.graph.subscriptions(self.topic_name, self.msg_type))
+
+    def destroy(self) -> None:
+        """Stop publishing and leave the graph."""
+        if self._destroyed:
+            return
+        self._destroyed = True
+        self.node.context._bus.remove_publisher(self)
+        if self._matching_listener is not None:
+            self._matching_listener.undeclare()
+        self._zpub.undeclare()
+        self._token.undeclare()
+        self.node._forget(self)

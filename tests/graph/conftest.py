@@ -1,0 +1,88 @@
+"""Fixtures of the graph tests: a Context per test, and a second Python process to talk to."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from ar4sim.graph import Context
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture
+def ctx() -> Iterator[Context]:
+    context = Context()
+    yield context
+    context.close()
+
+
+class Peer:
+    """A Python process running a script against the same domain and router."""
+
+    def __init__(self, code: str) -> None:
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", textwrap.dedent(code)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            env=dict(os.environ),
+            cwd=REPO,
+        )
+
+    def wait_line(self, needle: str, timeout_s: float = 15.0) -> str:
+        """Return the first output line containing `needle` (fail on exit or timeout)."""
+        import selectors
+        import time
+
+        assert self.proc.stdout is not None
+        selector = selectors.DefaultSelector()
+        selector.register(self.proc.stdout, selectors.EVENT_READ)
+        deadline = time.monotonic() + timeout_s
+        seen = []
+        while time.monotonic() < deadline:
+            if selector.select(timeout=max(0.0, deadline - time.monotonic())):
+                line = self.proc.stdout.readline()
+                if not line:
+                    break
+                seen.append(line)
+                if needle in line:
+                    return line.strip()
+        raise AssertionError(f"peer never printed {needle!r}; its output:\n{''.join(seen)}")
+
+    def finish(self, timeout_s: float = 15.0) -> str:
+        """Wait for the process to exit; return the rest of its output (fail on error)."""
+        try:
+            out, _ = self.proc.communicate(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            out, _ = self.proc.communicate()
+            raise AssertionError(f"peer did not exit in {timeout_s} s; output:\n{out}") from None
+        assert self.proc.returncode == 0, f"peer failed ({self.proc.returncode}):\n{out}"
+        return out
+
+    def kill(self) -> None:
+        """Stop the process if it still runs."""
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.communicate()
+
+
+@pytest.fixture
+def peer() -> Iterator[type[Peer]]:
+    started: list[Peer] = []
+
+    class Tracked(Peer):
+        def __init__(self, code: str) -> None:
+            super().__init__(code)
+            started.append(self)
+
+    yield Tracked
+    for p in started:
+        p.kill()

@@ -1,0 +1,156 @@
+import logging
+import time
+
+import pytest
+
+from ar4sim.graph import (
+    Context,
+    DurabilityPolicy,
+    GraphError,
+    Node,
+    QoSProfile,
+    SingleThreadedExecutor,
+)
+
+
+def spin_until(executor: SingleThreadedExecutor, condition, timeout_s: float = 5.0) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        executor.spin_once(0.05)
+    return condition()
+
+
+def test_local_subscribers_get_the_published_object_itself(ctx: Context) -> None:
+    talker = Node(ctx, "talker")
+    listeners = [Node(ctx, f"listener_{i}") for i in range(2)]
+    got: list[list[object]] = [[], []]
+    for i, node in enumerate(listeners):
+        node.create_subscription("std_msgs/msg/String", "/chatter", got[i].append, 10)
+    pub = talker.create_publisher("std_msgs/msg/String", "chatter", 10)
+    executor = SingleThreadedExecutor()
+    for node in (talker, *listeners):
+        executor.add_node(node)
+    msg = ctx.store.new("std_msgs/msg/String", data="hello")
+    pub.publish(msg)
+    assert spin_until(executor, lambda: all(got))
+    # Both subscribers hold the very object: nothing was serialised on the way.
+    assert got[0][0] is msg and got[1][0] is msg
+
+
+def test_queue_keeps_last_depth_messages_until_spun(ctx: Context) -> None:
+    node = Node(ctx, "queue_node")
+    got: list[str] = []
+    node.create_subscription("std_msgs/msg/String", "q", lambda m: got.append(m.data), 3)
+    pub = node.create_publisher("std_msgs/msg/String", "q", 10)
+    for i in range(6):
+        pub.publish(ctx.store.new("std_msgs/msg/String", data=str(i)))
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spin_until(executor, lambda: len(got) >= 3, 1.0)
+    assert got == ["3", "4", "5"]
+
+
+def test_publish_of_wrong_type_is_a_clear_error(ctx: Context) -> None:
+    node = Node(ctx, "typed")
+    pub = node.create_publisher("std_msgs/msg/String", "typed", 10)
+    with pytest.raises(GraphError, match="sends std_msgs/msg/String, got std_msgs/msg/Bool"):
+        pub.publish(ctx.store.new("std_msgs/msg/Bool", data=True))
+
+
+def test_type_mismatch_in_process_is_warned_counted_and_dropped(
+    ctx: Context, caplog: pytest.LogCaptureFixture
+) -> None:
+    node = Node(ctx, "mismatch")
+    got: list[object] = []
+    sub = node.create_subscription("std_msgs/msg/String", "mixed", got.append, 10)
+    pub = node.create_publisher("std_msgs/msg/Bool", "mixed", 10)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    with caplog.at_level(logging.WARNING):
+        for _ in range(2):
+            pub.publish(ctx.store.new("std_msgs/msg/Bool", data=True))
+        executor.spin_once(0.1)
+    assert got == []
+    assert sub.dropped_type_mismatch == 2
+    assert "sends std_msgs/msg/Bool" in caplog.text and "1 so far" in caplog.text
+
+
+def test_transient_local_late_subscriber_in_process(ctx: Context) -> None:
+    latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub_node = Node(ctx, "describer")
+    pub = pub_node.create_publisher("std_msgs/msg/String", "robot_description", latched)
+    pub.publish(ctx.store.new("std_msgs/msg/String", data="old"))
+    pub.publish(ctx.store.new("std_msgs/msg/String", data="<robot/>"))
+    late = Node(ctx, "late")
+    got: list[str] = []
+    late.create_subscription(
+        "std_msgs/msg/String", "/robot_description", lambda m: got.append(m.data), latched
+    )
+    volatile: list[str] = []
+    late.create_subscription(
+        "std_msgs/msg/String", "/robot_description", lambda m: volatile.append(m.data), 10
+    )
+    executor = SingleThreadedExecutor()
+    executor.add_node(late)
+    assert spin_until(executor, lambda: got == ["<robot/>"], 2.0)
+    assert volatile == []
+
+
+CHILD_TALKER = """
+    import time
+    from ar4sim.graph import Context, Node, SingleThreadedExecutor
+    with Context() as ctx:
+        node = Node(ctx, "remote_talker")
+        pub = node.create_publisher("std_msgs/msg/String", "/xchatter", 10)
+        acked = []
+        node.create_subscription("std_msgs/msg/String", "/xack", acked.append, 10)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        print("ready", ctx.zid, flush=True)
+        deadline = time.monotonic() + 10
+        i = 0
+        while not acked and time.monotonic() < deadline:
+            i += 1
+            pub.publish(ctx.store.new("std_msgs/msg/String", data=f"msg {i}"))
+            executor.spin_once(0.05)
+        print("acked" if acked else "no ack", flush=True)
+"""
+
+
+def test_pubsub_across_two_processes_and_introspection(ctx: Context, peer) -> None:
+    node = Node(ctx, "local_listener")
+    got: list[str] = []
+    node.create_subscription("std_msgs/msg/String", "/xchatter", lambda m: got.append(m.data), 10)
+    ack = node.create_publisher("std_msgs/msg/String", "/xack", 10)
+    child = peer(CHILD_TALKER)
+    zid = child.wait_line("ready").split()[1]
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    assert spin_until(executor, lambda: len(got) >= 3, 10.0), "no message from the other process"
+    assert all(text.startswith("msg ") for text in got)
+    # The other process's node and its endpoints are in this process's graph.
+    assert ctx.graph.wait_for_node("/remote_talker", 5.0)
+    info = ctx.graph.node("/remote_talker")
+    assert info is not None and info.zid == zid
+    assert {(e.name, e.type_name) for e in info.publishers} >= {
+        ("/xchatter", "std_msgs/msg/String")
+    }
+    assert ctx.graph.topics()["/xchatter"] == ["std_msgs/msg/String"]
+    ack.publish(ctx.store.new("std_msgs/msg/String", data="ok"))
+    assert "acked" in child.finish()
+    assert ctx.graph.wait_for(lambda g: g.node("/remote_talker") is None, 5.0)
+
+
+def test_node_name_used_twice_is_a_warning_not_a_crash(
+    ctx: Context, caplog: pytest.LogCaptureFixture
+) -> None:
+    with caplog.at_level(logging.WARNING):
+        first = Node(ctx, "twin", namespace="/dup")
+        assert ctx.graph.wait_for_node("/dup/twin", 2.0)
+        second = Node(ctx, "twin", namespace="/dup")
+    assert ctx.duplicate_node_names == 1
+    assert "/dup/twin is already in the graph" in caplog.text
+    assert first.get_fully_qualified_name() == second.get_fully_qualified_name()
+    assert ctx.graph.wait_for(lambda g: g.node_names().count("/dup/twin") == 2, 2.0)
