@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import pytest
 
+from ar4sim.graph import Context, Node, SingleThreadedExecutor
 from ar4sim.graph.parameter_service import (
     PARAMETER_EVENTS_TOPIC,
     SERVICE_TYPES,
@@ -128,65 +130,30 @@ def test_bad_type_number_in_a_request_is_an_answer_not_a_crash(
     assert "not a ParameterType" in response.results[0].reason
 
 
-class _Time:
-    def to_msg(self) -> Any:
-        return default_store().new("builtin_interfaces/msg/Time", sec=12, nanosec=5)
-
-
-class _Clock:
-    def now(self) -> _Time:
-        return _Time()
-
-
-class _Publisher:
-    def __init__(self) -> None:
-        self.sent: list[Any] = []
-
-    def publish(self, msg: Any) -> None:
-        self.sent.append(msg)
-
-
-class _RecordingNode:
-    """Just the node calls the event publisher makes; the real graph is tested in its own file."""
-
-    def __init__(self) -> None:
-        self.publishers: dict[str, tuple[str, _Publisher]] = {}
-
-    def get_fully_qualified_name(self) -> str:
-        return "/left/controller_manager"
-
-    def create_service(self, srv_type: str, name: str, callback: Any) -> Any:
-        raise AssertionError("the event publisher creates no service")
-
-    def create_publisher(self, msg_type: str, topic: str, qos: Any) -> _Publisher:
-        publisher = _Publisher()
-        self.publishers[topic] = (msg_type, publisher)
-        return publisher
-
-    def get_clock(self) -> _Clock:
-        return _Clock()
-
-
-def test_events_for_new_changed_and_deleted(messages: Any) -> None:
-    node = _RecordingNode()
-    store = ParameterStore()
-    ParameterEventPublisher(node, store, messages)
-    msg_type, publisher = node.publishers[PARAMETER_EVENTS_TOPIC]
-    assert msg_type == "rcl_interfaces/msg/ParameterEvent"
+def test_events_for_new_changed_and_deleted(ctx: Context) -> None:
+    node = Node(ctx, "controller_manager", namespace="left", start_parameter_services=False)
+    listener = Node(ctx, "event_listener", start_parameter_services=False)
+    received: list[Any] = []
+    listener.create_subscription(
+        "rcl_interfaces/msg/ParameterEvent", PARAMETER_EVENTS_TOPIC, received.append, 100
+    )
+    store = node.parameter_store
+    ParameterEventPublisher(node, store, ctx.store)
     store.declare("rate", 10)
     store.set([Parameter("rate", 20)])
     store.declare("tmp")
     store.set([Parameter("tmp", 1)])
     store.set([Parameter("tmp")])
-    events = [
-        messages.deserialize(
-            messages.serialize(m, "rcl_interfaces/msg/ParameterEvent"),
-            "rcl_interfaces/msg/ParameterEvent",
-        )
-        for m in publisher.sent
-    ]
+    executor = SingleThreadedExecutor()
+    executor.add_node(listener)
+    deadline = time.monotonic() + 5.0
+    while len(received) < 5 and time.monotonic() < deadline:
+        executor.spin_once(0.05)
+    executor.shutdown()
+    name = "rcl_interfaces/msg/ParameterEvent"
+    events = [ctx.store.deserialize(ctx.store.serialize(m, name), name) for m in received]
     assert [e.node for e in events] == ["/left/controller_manager"] * 5
-    assert events[0].stamp.sec == 12
     assert parameter_from_msg(events[0].new_parameters[0]) == Parameter("rate", 10)
     assert parameter_from_msg(events[1].changed_parameters[0]) == Parameter("rate", 20)
+    assert parameter_from_msg(events[3].new_parameters[0]) == Parameter("tmp", 1)
     assert parameter_from_msg(events[4].deleted_parameters[0]) == Parameter("tmp")
