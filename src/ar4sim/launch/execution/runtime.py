@@ -52,6 +52,7 @@ class LaunchRuntime:
         self.options = options or RunOptions()
         self.screen = screen or sys.stdout
         self.log_dir = log_dir or create_run_log_dir()
+        self.log_dir.mkdir(parents=True, exist_ok=True)
         self._log_file = open(self.log_dir / "launch.log", "a", encoding="utf-8")  # noqa: SIM115
         self.colour = bool(getattr(self.screen, "isatty", lambda: False)())
         self.logger = LaunchLogger(self.screen, self._log_file, colour=self.colour)
