@@ -19,7 +19,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
 
 if TYPE_CHECKING:
-    from ar4sim.graph import Context  # type: ignore[attr-defined]
+    from ar4sim.graph import Context
     from ar4sim.msgs.store import TypeStore
 
 EXIT_OK = 0
@@ -167,8 +167,7 @@ def add_verb_parsers(
 @contextlib.contextmanager
 def open_context() -> Iterator[Context]:
     """Yield a graph Context joined to the router this host runs (ROS_DOMAIN_ID, AR4SIM_ROUTER)."""
-    from ar4sim.graph import Context  # type: ignore[attr-defined]
-    from ar4sim.graph.errors import GraphError
+    from ar4sim.graph import Context, GraphError
 
     try:
         ctx = Context()

@@ -1,0 +1,144 @@
+"""`ar4sim topic` across processes: one terminal publishes, others list, echo and measure."""
+
+from __future__ import annotations
+
+import re
+import signal
+from typing import Any
+
+import pytest
+
+Background = Cli = Any
+
+
+@pytest.fixture(scope="module")
+def talker(cli: Cli) -> Background:
+    """Terminal A: `ar4sim topic pub /chatter std_msgs/msg/String "{data: hi}" --rate 10`."""
+    proc = cli.start_cli(
+        "topic", "pub", "/chatter", "std_msgs/msg/String", "{data: hi}", "--rate", "10"
+    )
+    proc.wait_for("publisher: beginning loop")
+    proc.wait_for("publishing #1: std_msgs.msg.String(data='hi')")
+    return proc
+
+
+def test_echo_once_prints_the_message_as_yaml(cli: Cli, talker: Background) -> None:
+    out = cli.run("topic", "echo", "/chatter", "--once", "--timeout", "10")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout == "data: hi\n---\n"
+
+
+def test_echo_with_type_and_field(cli: Cli, talker: Background) -> None:
+    out = cli.run(
+        "topic",
+        "echo",
+        "/chatter",
+        "std_msgs/msg/String",
+        "--field",
+        "data",
+        "--once",
+        "--timeout",
+        "10",
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout == "hi\n---\n"
+
+
+def test_echo_of_an_unknown_field_lists_the_fields(cli: Cli, talker: Background) -> None:
+    out = cli.run("topic", "echo", "/chatter", "--field", "nope", "--once", "--timeout", "10")
+    assert out.returncode == 2
+    assert "String has no field 'nope'; its fields: data" in out.stderr
+
+
+def test_list_shows_the_topic_and_its_type(cli: Cli, talker: Background) -> None:
+    out = cli.run("topic", "list")
+    assert out.returncode == 0, out.stderr
+    assert "/chatter" in out.stdout.splitlines()
+    typed = cli.run("topic", "list", "-t")
+    assert "/chatter [std_msgs/msg/String]" in typed.stdout.splitlines()
+
+
+def test_type_and_info(cli: Cli, talker: Background) -> None:
+    assert cli.run("topic", "type", "/chatter").stdout == "std_msgs/msg/String\n"
+    info = cli.run("topic", "info", "/chatter")
+    assert info.returncode == 0, info.stderr
+    assert info.stdout.splitlines()[:2] == ["Type: std_msgs/msg/String", "Publisher count: 1"]
+    verbose = cli.run("topic", "info", "/chatter", "-v")
+    assert "Endpoint type: PUBLISHER" in verbose.stdout
+    assert (
+        "Topic type hash: RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
+        in verbose.stdout
+    )
+
+
+def test_hz_reports_about_ten_hz(cli: Cli, talker: Background) -> None:
+    out = cli.run("topic", "hz", "/chatter", "--timeout", "3.5")
+    assert out.returncode == 0, out.stderr
+    rates = [float(r) for r in re.findall(r"^average rate: (\d+\.\d{3})$", out.stdout, re.M)]
+    assert rates, out.stdout
+    assert all(8.0 < rate < 12.0 for rate in rates), rates
+    assert re.search(
+        r"^\tmin: \d\.\d{3}s max: \d\.\d{3}s std dev: \d\.\d{5}s window: \d+$", out.stdout, re.M
+    )
+
+
+def test_echo_ends_cleanly_on_ctrl_c(cli: Cli, talker: Background) -> None:
+    echo = cli.start_cli("topic", "echo", "/chatter")
+    echo.wait_for("data: hi")
+    assert echo.stop(signal.SIGINT) == 0
+
+
+def test_echo_times_out_on_a_topic_nobody_publishes(cli: Cli) -> None:
+    out = cli.run("topic", "echo", "/nobody", "--timeout", "0.5")
+    assert out.returncode == 1
+    assert out.stderr == "error: no publisher on /nobody appeared within 0.5 s\n"
+
+
+def test_pub_once_waits_for_a_subscription_and_times_out(cli: Cli) -> None:
+    out = cli.run(
+        "topic", "pub", "/lonely", "std_msgs/msg/Int32", "{data: 1}", "--once", "--timeout", "0.5"
+    )
+    assert out.returncode == 1
+    assert "Waiting for at least 1 matching subscription(s)..." in out.stdout
+    assert "error: no 1 matching subscription(s) on /lonely appeared within 0.5 s" in out.stderr
+
+
+def test_pub_once_reaches_an_echo(cli: Cli) -> None:
+    echo = cli.start_cli(
+        "topic", "echo", "/numbers", "std_msgs/msg/Int32", "--once", "--timeout", "20"
+    )
+    out = cli.run(
+        "topic", "pub", "/numbers", "std_msgs/msg/Int32", "{data: 7}", "--once", "--timeout", "15"
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[:3] == [
+        "Waiting for at least 1 matching subscription(s)...",
+        "publisher: beginning loop",
+        "publishing #1: std_msgs.msg.Int32(data=7)",
+    ]
+    echo.wait_for("data: 7")
+    assert echo.proc.wait(10) == 0
+
+
+@pytest.mark.parametrize(
+    ("args", "problem"),
+    [
+        (["std_msgs/msg/Strin", "{data: hi}"], "unknown message type 'std_msgs/msg/Strin'"),
+        (["std_msgs/msg/String", "{data: hi"], "VALUES is not valid YAML"),
+        (["std_msgs/msg/String", "{date: hi}"], "no such field; valid fields: data"),
+        (["std_msgs/msg/Int32", "{data: [1]}"], "expected int32"),
+        (["std_msgs/msg/String", "hello"], "must be a YAML mapping"),
+    ],
+)
+def test_pub_bad_input_is_one_line_and_exit_2(cli: Cli, args: list[str], problem: str) -> None:
+    out = cli.run("topic", "pub", "/bad", *args, "--once")
+    assert out.returncode == 2, (out.stdout, out.stderr)
+    assert out.stderr.startswith("error: ") and out.stderr.count("\n") == 1
+    assert problem in out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_bad_topic_name_is_exit_2(cli: Cli) -> None:
+    out = cli.run("topic", "echo", "/no spaces", "--once")
+    assert out.returncode == 2
+    assert "invalid topic name '/no spaces'" in out.stderr
