@@ -459,3 +459,58 @@ def test_schema_text_layout(store: TypeStore) -> None:
     feedback = store.schema_text("example_interfaces/action/Fibonacci_FeedbackMessage")
     assert "MSG: example_interfaces/action/Fibonacci_Feedback\n" in feedback
     assert "MSG: unique_identifier_msgs/msg/UUID\nuint8[16] uuid\n" in feedback
+
+
+# Hashes compiled into Jazzy-era generated C headers (rosidl_generator_c type hash constants).
+BUILT_HASHES = {
+    "control_msgs/action/FollowJointTrajectory": (
+        "RIHS01_738ebcb7a2d7cfa42f9f1001cc99ce3a4383d1cfe508015d9be8485e4b1c66f6"
+    ),
+    "control_msgs/action/FollowJointTrajectory_Goal": (
+        "RIHS01_8a9060704b269608f5a340934cc26e66869dd14bdac29e2e7fd9ec8b9882d205"
+    ),
+    "control_msgs/action/FollowJointTrajectory_Result": (
+        "RIHS01_8002e99ed2c14c6faa522f2a93c26d744c5982f254f9e98ff9c6f19789bdb220"
+    ),
+    "control_msgs/action/FollowJointTrajectory_Feedback": (
+        "RIHS01_3fd0aaecf71725121ae1ff7f01098a5e0da581e672be18a6b2c286cb43d96b49"
+    ),
+    "control_msgs/action/FollowJointTrajectory_SendGoal": (
+        "RIHS01_b13789dddc325a7a962825c45e28c77d37237ec129dd0c34dc5994562938c57f"
+    ),
+    "control_msgs/action/FollowJointTrajectory_SendGoal_Request": (
+        "RIHS01_179c93691f1f6d1d115881ff88c3917b7cc6eac2ba4bf56766cc7c4389e19ef1"
+    ),
+    "control_msgs/action/FollowJointTrajectory_SendGoal_Response": (
+        "RIHS01_e6a48ba740ae254500129a877f0b071be8663a115da1a539b74599cc97921fbf"
+    ),
+    "control_msgs/action/FollowJointTrajectory_SendGoal_Event": (
+        "RIHS01_906dd566308db02673c73c654f69bdd84738589629c1bc2841ddb49059ed1c6f"
+    ),
+    "control_msgs/action/FollowJointTrajectory_GetResult": (
+        "RIHS01_e3ceb38e3e1867c8dc0f46014df26e90eb93422f27e9e97f936e07f94be4bc8b"
+    ),
+    "control_msgs/action/FollowJointTrajectory_GetResult_Request": (
+        "RIHS01_ecf7ea8463d3beec7084bca75216d0b01b87b6e1e4e09679bb26093041efcbe9"
+    ),
+    "control_msgs/action/FollowJointTrajectory_GetResult_Response": (
+        "RIHS01_08eefbaa146ce02ba45898d5e99160afd6c4c54a30d159aee0f2ca6035b1580f"
+    ),
+    "control_msgs/action/FollowJointTrajectory_FeedbackMessage": (
+        "RIHS01_80398fcb9674a79081a9906e2ccf0c804dd7cb15e22e362e606ee87186beab71"
+    ),
+    "control_msgs/action/GripperCommand": (
+        "RIHS01_e17c0e644eccf14bea84a0a93e0977182872c2eb7873ca6694900059b46dbc84"
+    ),
+    "std_srvs/srv/Trigger": (
+        "RIHS01_eeff2cd6fa5ad9d27cdf4dec64818317839b62f212a91e6b5304b634b2062c5f"
+    ),
+    "example_interfaces/srv/Trigger": (
+        "RIHS01_cfeeee47f8105dd7685e4c92d46d4074669cb1c477402be1dea37486542a69e0"
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BUILT_HASHES))
+def test_type_hash_matches_generated_code(store: TypeStore, name: str) -> None:
+    assert store.type_hash(name) == BUILT_HASHES[name]
