@@ -20,6 +20,7 @@ VERBS: tuple[str, ...] = (
     "action",
     "node",
     "param",
+    "control",
     "interface",
     "pkg",
 )

@@ -1,0 +1,1 @@
+"""The executables of package `controller_manager`: the manager node and `spawner`."""
