@@ -463,6 +463,36 @@ def test_schema_text_layout(store: TypeStore) -> None:
 
 # Hashes compiled into Jazzy-era generated C headers (rosidl_generator_c type hash constants).
 BUILT_HASHES = {
+    "controller_manager_msgs/srv/ListControllers": (
+        "RIHS01_4f8e36bb1fa5afdeba45c2d56ae6a2097b1493a253f961dd6290c085033bd189"
+    ),
+    "controller_manager_msgs/srv/ListControllers_Request": (
+        "RIHS01_fb985bc3dcc9b07c7d3af4b46787afa5a09ac79da6465ea42b5696f9355c1f70"
+    ),
+    "controller_manager_msgs/srv/ListControllers_Response": (
+        "RIHS01_445459f6b387bda67942d8bea4dfee82dedf12388317e68d5bc4513993799b86"
+    ),
+    "controller_manager_msgs/srv/ListControllers_Event": (
+        "RIHS01_33f64fb8f4d3a7415113d5b6a9fa74f91c732c5f4d491b0077cfe8f7ca15cb2b"
+    ),
+    "controller_manager_msgs/msg/ControllerState": (
+        "RIHS01_9a8780ab9814b6032978a07c6c7033cf1a7894ac8d948a6fb72afea07b04cc83"
+    ),
+    "controller_manager_msgs/msg/ChainConnection": (
+        "RIHS01_2daecd1da4b171f48b291c79747657a651eb1ab8821b68e38b1c88c736bba91c"
+    ),
+    "rcl_interfaces/srv/GetParameters": (
+        "RIHS01_bf9803d5c74cf989a5de3e0c2e99444599a627c7ff75f97b8c05b01003675cbc"
+    ),
+    "std_srvs/srv/SetBool": (
+        "RIHS01_abe9e4bb6b41b40e6789712c00ec8871923e089af3f667a79992a428cff2da0a"
+    ),
+    "example_interfaces/srv/SetBool": (
+        "RIHS01_a69782e5631b12e15c8e218410de1685bbf13e382718295adad14037a24afbe8"
+    ),
+    "builtin_interfaces/msg/Time": (
+        "RIHS01_b106235e25a4c5ed35098aa0a61a3ee9c9b18d197f398b0e4206cea9acf9c197"
+    ),
     "control_msgs/action/FollowJointTrajectory": (
         "RIHS01_738ebcb7a2d7cfa42f9f1001cc99ce3a4383d1cfe508015d9be8485e4b1c66f6"
     ),
