@@ -416,6 +416,15 @@ def test_bad_definition_files_fail_with_the_file_named(tmp_path) -> None:  # typ
     (folder / "Broken.srv").write_text("uint8 level 300\n---\n")
     with pytest.raises(DefinitionError, match=r"300 is out of range for uint8"):
         TypeStore(extra_dirs=[tmp_path])
+    (folder / "Broken.srv").write_text("---\n")
+    clash = tmp_path / "std_srvs" / "srv"
+    clash.mkdir(parents=True)
+    (clash / "Trigger.srv").write_text("---\nbool success\n")
+    with pytest.raises(DefinitionError, match=r"std_srvs/srv/Trigger is defined twice"):
+        TypeStore(extra_dirs=[tmp_path])
+    (clash / "Trigger.srv").unlink()
+    with pytest.raises(DefinitionError, match=r"nowhere does not exist"):
+        TypeStore(extra_dirs=[tmp_path / "nowhere"])
     (folder / "Broken.srv").write_text("std_msgs/Nope thing\n---\n")
     with pytest.raises(DefinitionError, match=r"Broken\.srv: field 'thing' .*'std_msgs/msg/Nope'"):
         TypeStore(extra_dirs=[tmp_path])

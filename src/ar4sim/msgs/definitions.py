@@ -65,6 +65,11 @@ class ParsedInterfaces:
 
 def find_interfaces(root: Path) -> list[InterfaceFile]:
     """Return every ``<pkg>/{msg,srv,action}/<Name>.<kind>`` file under ``root``, sorted."""
+    if not root.is_dir():
+        raise DefinitionError(
+            f"interface folder {root} does not exist; it should hold <package>/msg/<Name>.msg, "
+            f"<package>/srv/<Name>.srv and <package>/action/<Name>.action files"
+        )
     found = []
     for kind in KINDS:
         for path in sorted(root.glob(f"*/{kind}/*.{kind}")):
@@ -151,6 +156,10 @@ def parse_interfaces(files: Iterable[InterfaceFile]) -> ParsedInterfaces:
     """Parse definition files into message types, services and actions."""
     parsed = ParsedInterfaces()
     for item in files:
+        if item.name in parsed.origins:
+            raise DefinitionError(
+                f"{item.name} is defined twice: in {parsed.origins[item.name]} and {item.origin}"
+            )
         sections = split_sections(item.text, len(_SECTIONS[item.kind]), item.origin)
         definitions = []
         for suffix, text in zip(_SECTIONS[item.kind], sections, strict=True):
