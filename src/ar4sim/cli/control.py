@@ -63,12 +63,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def _call(ctx: Context, args: argparse.Namespace, service: str, **fields: Any) -> Any:
-    from ar4sim.graph import Node
+    from ar4sim.graph import Node, ServiceCallError, ServiceTimeoutError
     from ar4sim.nodes.controller_manager.service_names import SERVICES, manager_service
 
     manager = _graph.absolute_name(args.controller_manager, "node")
     srv_type = SERVICES[service]
-    store = _graph.message_store()
     node = Node(ctx, "_ar4sim_control")
     try:
         client = node.create_client(srv_type, manager_service(manager, service))
@@ -77,11 +76,12 @@ def _call(ctx: Context, args: argparse.Namespace, service: str, **fields: Any) -
                 f"controller manager {manager} not found: no service "
                 f"{manager_service(manager, service)} within {args.timeout:g} s (is it running? "
                 "-c names it)")
-        response = client.call(store.new(f"{srv_type}_Request", **fields),
-                               timeout_s=args.timeout)
-        if response is None:
-            raise WaitTimeoutError(f"{manager_service(manager, service)} did not answer")
-        return response
+        try:
+            return client.call(client.new_request(**fields), timeout_s=args.timeout)
+        except ServiceTimeoutError as exc:
+            raise WaitTimeoutError(str(exc)) from exc
+        except ServiceCallError as exc:
+            raise CommandFailedError(str(exc)) from exc
     finally:
         node.destroy_node()
 

@@ -47,9 +47,8 @@ class ControllerManagerNode:
         controller_types: ControllerTypes | None = None,
     ) -> None:
         from ar4sim.graph import MultiThreadedExecutor, Node
-        from ar4sim.msgs import default_store
 
-        self.store = default_store()
+        self.store = graph.store
         self.graph = graph
         self._cli_args = list(cli_args)
         self.node = Node(graph, name, namespace=namespace, cli_args=self._cli_args,

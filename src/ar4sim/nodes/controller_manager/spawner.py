@@ -116,12 +116,10 @@ class Spawner:
     """One spawner run against one manager."""
 
     def __init__(self, node: Any, args: argparse.Namespace, run: RunContext) -> None:
-        from ar4sim.msgs import default_store
-
         self.node = node
         self.args = args
         self.run = run
-        self.store = default_store()
+        self.store = node.context.store
         self.log = node.get_logger()
         namespace = args.namespace or node.get_namespace()
         self.manager = resolve_manager_name(args.controller_manager, namespace)
@@ -156,19 +154,18 @@ class Spawner:
         srv_type = SERVICES[service] if service in SERVICES else SET_PARAMETERS[1]
         client = self._client(service, srv_type)
         self._wait(client, service)
-        request = self.store.new(f"{srv_type}_Request", **fields)
+        from ar4sim.graph import ServiceCallError, ServiceTimeoutError
+
+        request = client.new_request(**fields)
         for _ in range(_CALL_TRIES):
             try:
-                response = client.call(request, timeout_s=self.args.service_call_timeout)
-            except TimeoutError:
-                response = None
-            except Exception as exc:  # the graph's own timeout error type varies; say what failed
-                if "timeout" not in type(exc).__name__.lower() and "time" not in str(exc):
-                    raise SpawnerError(f"calling {manager_service(self.manager, service)} "
-                                       f"failed: {exc}") from exc
-                response = None
-            if response is not None:
-                return response
+                return client.call(request, timeout_s=self.args.service_call_timeout)
+            except ServiceTimeoutError:
+                self.log.warning(f"no response from {manager_service(self.manager, service)}, "
+                                 "retrying")
+            except ServiceCallError as exc:
+                raise SpawnerError(f"calling {manager_service(self.manager, service)} failed: "
+                                   f"{exc}") from exc
         raise SpawnerError(f"no response from {manager_service(self.manager, service)} after "
                            f"{_CALL_TRIES} tries of {self.args.service_call_timeout:g} s")
 

@@ -1,0 +1,116 @@
+"""The controller manager on the graph: services, spawner and `ar4sim control`, end to end."""
+
+import textwrap
+import threading
+import time
+
+import pytest
+
+from ar4sim.cli.main import main as cli_main
+from ar4sim.graph import Context, Node
+from ar4sim.nodes.controller_manager import spawner
+from ar4sim.nodes.controller_manager.manager_node import ControllerManagerNode
+from ar4sim.nodes.registry import RunContext
+
+from .ar4_urdf import ARM_JOINTS, ar4_urdf
+
+JSB = "joint_state_broadcaster/JointStateBroadcaster"
+POS = "position_controllers/JointGroupPositionController"
+
+
+@pytest.fixture
+def ctx():
+    context = Context()
+    yield context
+    context.close()
+
+
+@pytest.fixture
+def manager(ctx, tmp_path):
+    params = tmp_path / "controllers.yaml"
+    params.write_text(textwrap.dedent(f"""\
+        /**/controller_manager:
+          ros__parameters:
+            update_rate: 50
+            joint_state_broadcaster:
+              type: {JSB}
+            arm_position:
+              type: {POS}
+        /**/arm_position:
+          ros__parameters:
+            joints: {ARM_JOINTS}
+        """))
+    cm = ControllerManagerNode(ctx, ar4_urdf(), namespace="/left",
+                               cli_args=["--ros-args", "--params-file", str(params)])
+    cm.spin_in_background()
+    cm.start_wall_clock()
+    yield cm
+    cm.shutdown()
+
+
+def spawn(ctx, *argv):
+    return spawner.main(RunContext(argv=list(argv), graph=ctx))
+
+
+def test_spawner_brings_controllers_up_and_cli_lists_them(ctx, manager, capsys):
+    assert manager.manager.update_rate == 50
+    got = threading.Event()
+    seen = {}
+    listener = Node(ctx, "listener")
+
+    def on_js(msg):
+        seen["names"] = list(msg.name)
+        got.set()
+
+    listener.create_subscription("sensor_msgs/msg/JointState", "/left/joint_states", on_js, 10)
+    from ar4sim.graph import SingleThreadedExecutor
+
+    ex = SingleThreadedExecutor()
+    ex.add_node(listener)
+    assert spawn(ctx, "joint_state_broadcaster", "arm_position", "-c", "/left/controller_manager",
+                 "--controller-manager-timeout", "5") == 0
+    deadline = time.monotonic() + 5
+    while not got.is_set() and time.monotonic() < deadline:
+        ex.spin_once(0.05)
+    assert "joint_1" in seen.get("names", [])
+    # the position group is active and claims the arm's position commands
+    record = manager.manager.get("arm_position")
+    assert record.state.label == "active" and "joint_1/position" in record.claimed
+    capsys.readouterr()
+    assert cli_main(["control", "list_controllers", "-c", "/left/controller_manager"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].split() == ["joint_state_broadcaster", JSB, "active"]
+    assert lines[1].split() == ["arm_position", POS, "active"]
+    assert cli_main(["control", "list_hardware_interfaces", "-c",
+                     "/left/controller_manager"]) == 0
+    out = capsys.readouterr().out
+    assert "\tjoint_1/position [available] [claimed]" in out
+    assert "\tjoint_1/velocity [available] [unclaimed]" in out
+    # a spawner for a loaded, active controller just skips it
+    assert spawn(ctx, "arm_position", "-c", "/left/controller_manager") == 0
+    # the CLI switches it off, then unloads it
+    assert cli_main(["control", "switch_controllers", "--deactivate", "arm_position",
+                     "--strict", "-c", "/left/controller_manager"]) == 0
+    assert cli_main(["control", "unload_controller", "arm_position", "-c",
+                     "/left/controller_manager"]) == 0
+    assert [r.name for r in manager.manager.controllers()] == ["joint_state_broadcaster"]
+    listener.destroy_node()
+
+
+def test_spawner_times_out_on_a_missing_manager(ctx, capsys):
+    started = time.monotonic()
+    assert spawn(ctx, "jsb", "-c", "/nowhere/controller_manager",
+                 "--controller-manager-timeout", "0.5") == 1
+    assert time.monotonic() - started < 5
+
+
+def test_spawner_fails_for_a_controller_without_type(ctx, manager):
+    assert spawn(ctx, "no_such_controller", "-c", "/left/controller_manager",
+                 "--controller-manager-timeout", "5") == 1
+    assert manager.manager.controllers() == []
+
+
+def test_cli_reports_a_missing_manager(ctx, capsys):
+    code = cli_main(["control", "list_controllers", "-c", "/ghost", "--timeout", "0.3"])
+    assert code == 1
+    assert "controller manager /ghost not found" in capsys.readouterr().err
