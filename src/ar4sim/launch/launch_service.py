@@ -29,6 +29,10 @@ if TYPE_CHECKING:
     from ar4sim.nodes.registry import ExecutableRegistry
 
 
+class _VisitFailed(Exception):
+    """Unwinds a visit after its error has been reported."""
+
+
 class LaunchService:
     """Visits descriptions and runs what they start until shutdown (see the module docstring)."""
 
@@ -149,11 +153,18 @@ class LaunchService:
     def _visit_guarded(self, entity: LaunchDescriptionEntity) -> None:
         try:
             self._visit(entity)
-        except Exception as exc:
-            self._fail(exc, entity.describe())
+        except _VisitFailed:
+            pass
 
     def _visit(self, entity: LaunchDescriptionEntity) -> None:
-        next_entities = entity.visit(self.context)
+        """Visit `entity` and what it returns, depth-first; the first error stops the visit."""
+        try:
+            next_entities = entity.visit(self.context)
+        except Exception as exc:
+            where = entity.describe()
+            location = getattr(entity, "source_location", None)
+            self._fail(exc, f"{where} at {location}" if location else where)
+            raise _VisitFailed from exc
         future = entity.get_asyncio_future()
         if future is not None:
             self._futures.append(future)

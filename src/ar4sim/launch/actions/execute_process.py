@@ -93,10 +93,11 @@ class ExecuteProcess(Action):
     @classmethod
     def parse(cls, entity: Entity, parser: Parser) -> ExecuteProcess:
         """Build from `<executable cmd= name= cwd= shell= output= respawn= on_exit=>`."""
-        return cls(
-            **cls.parse_process_attributes(entity, parser),
-            cmd=split_arguments(parser.required_text(entity, "cmd")),
-        )
+        kwargs = cls.parse_process_attributes(entity, parser)
+        name = parser.text(entity, "name", optional=True)
+        if name is not None:
+            kwargs["name"] = name
+        return cls(cmd=split_arguments(parser.required_text(entity, "cmd")), **kwargs)
 
     @classmethod
     def parse_process_attributes(cls, entity: Entity, parser: Parser) -> dict[str, Any]:

@@ -90,6 +90,8 @@ class Node(ExecuteProcess):
         self.resolved_argv: list[str] = []
         """What the executable gets after its own name: arguments and `--ros-args …`."""
         self.resolved_named_args: dict[str, str] = {}
+        self.named_arg_locations: dict[str, str] = {}
+        """"file:line" of each `<arg>` child, for errors that point at it."""
 
     # -- front-end ---------------------------------------------------------------------------
     @classmethod
@@ -116,15 +118,19 @@ class Node(ExecuteProcess):
         if remaps:
             kwargs["remappings"] = remaps
         named: dict[str, SomeSubstitutionsType] = {}
+        locations: dict[str, str] = {}
         for arg in entity.get_children("arg"):
             key = arg.get_attr("name")
             if key in named:
                 raise arg.error(f"<node> has two <arg name='{key}'>")
             named[key] = parser.required_text(arg, "value")
+            locations[key] = arg.location
             arg.assert_entity_completely_parsed()
         if named:
             kwargs["named_args"] = named
-        return cls(**kwargs)
+        node = cls(**kwargs)
+        node.named_arg_locations = locations
+        return node
 
     # -- description -------------------------------------------------------------------------
     @property
@@ -241,6 +247,7 @@ class Node(ExecuteProcess):
         if unknown:
             accepted = ", ".join(entry.named_args) or "(none)"
             node = self.expanded_node_name or entry.name
+            where = self.named_arg_locations.get(unknown[0], where)
             raise NodeResolutionError(
                 f"{where}: node '{node}' ({entry.package}/{entry.name}) got unknown argument(s) "
                 f"{', '.join(unknown)}; it accepts: {accepted}"

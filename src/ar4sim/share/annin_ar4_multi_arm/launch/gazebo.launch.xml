@@ -21,10 +21,11 @@
       <remap from="/tf_static" to="tf_static"/>
     </node>
     <node pkg="controller_manager" exec="spawner" args="joint_state_broadcaster -c /left/controller_manager"/>
-    <node pkg="controller_manager" exec="spawner" args="joint_trajectory_controller --param-file $(var controllers) -c /left/controller_manager"/>
-    <node pkg="controller_manager" exec="spawner" args="gripper_controller --param-file $(var controllers) -c /left/controller_manager"/>
     <node pkg="ros_gz_sim" exec="create" output="screen" args="-name /left_arm -topic /left/robot_description -x -0.5 -y 0 -z 0"/>
   </group>
+  <!-- As in gazebo.launch.py, these two spawners sit outside the arm's namespace. -->
+  <node pkg="controller_manager" exec="spawner" args="joint_trajectory_controller --param-file $(var controllers) -c /left/controller_manager"/>
+  <node pkg="controller_manager" exec="spawner" args="gripper_controller --param-file $(var controllers) -c /left/controller_manager"/>
 
   <group>
     <push_ros_namespace namespace="right"/>
@@ -35,10 +36,11 @@
       <remap from="/tf_static" to="tf_static"/>
     </node>
     <node pkg="controller_manager" exec="spawner" args="joint_state_broadcaster -c /right/controller_manager"/>
-    <node pkg="controller_manager" exec="spawner" args="joint_trajectory_controller --param-file $(var controllers) -c /right/controller_manager"/>
-    <node pkg="controller_manager" exec="spawner" args="gripper_controller --param-file $(var controllers) -c /right/controller_manager"/>
     <node pkg="ros_gz_sim" exec="create" output="screen" args="-name /right_arm -topic /right/robot_description -x 0.5 -y 0 -z 0"/>
   </group>
+  <!-- As in gazebo.launch.py, these two spawners sit outside the arm's namespace. -->
+  <node pkg="controller_manager" exec="spawner" args="joint_trajectory_controller --param-file $(var controllers) -c /right/controller_manager"/>
+  <node pkg="controller_manager" exec="spawner" args="gripper_controller --param-file $(var controllers) -c /right/controller_manager"/>
 
   <node pkg="ros_gz_bridge" exec="parameter_bridge" output="screen" args="/clock@rosgraph_msgs/msg/Clock[ignition.msgs.Clock"/>
 </launch>
