@@ -106,7 +106,8 @@ def test_executable_set_env_timer_and_shutdown(run_launch: Runner) -> None:
     description = xml(
         f"""
         <set_env name="AR4SIM_XML_VAR" value="from-xml"/>
-        <executable cmd="{sys.executable} -c 'import os; print(os.environ[&quot;AR4SIM_XML_VAR&quot;])'"
+        <executable
+            cmd="{sys.executable} -c 'import os; print(os.environ[&quot;AR4SIM_XML_VAR&quot;])'"
                     name="show" output="screen" shell="true"/>
         <timer period="0.3"><shutdown reason="timer done"/></timer>
         """
