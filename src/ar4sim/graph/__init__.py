@@ -5,6 +5,7 @@ from ar4sim.graph.callback_groups import (
     MutuallyExclusiveCallbackGroup,
     ReentrantCallbackGroup,
 )
+from ar4sim.graph.client import Client
 from ar4sim.graph.clock import Clock, ClockType, Duration, Time
 from ar4sim.graph.context import Context
 from ar4sim.graph.errors import (
@@ -36,12 +37,14 @@ from ar4sim.graph.qos import (
     qos_profile_system_default,
 )
 from ar4sim.graph.rate import Rate
+from ar4sim.graph.service import Service
 from ar4sim.graph.subscription import Subscription
 from ar4sim.graph.timer import Timer
 
 __all__ = [
     "ActionError",
     "CallbackGroup",
+    "Client",
     "Clock",
     "ClockType",
     "Context",
@@ -67,6 +70,7 @@ __all__ = [
     "ReliabilityPolicy",
     "ServiceCallError",
     "ServiceTimeoutError",
+    "Service",
     "SetResult",
     "SingleThreadedExecutor",
     "Subscription",

@@ -224,6 +224,77 @@ class GraphView:
         """Return the nodes that are clients of `action` (feedback subscribers)."""
         return sorted({e.node for e in self.subscriptions(action + _ACTION_SUFFIX)})
 
+    # -- rclpy's names-and-types queries (every name, hidden ones included) ----------------------
+
+    def node_names_and_namespaces(self) -> list[tuple[str, str]]:
+        """Return (name, namespace) of every node, as rclpy's `get_node_names_and_namespaces`."""
+        return [(n.name, n.namespace) for n in self.nodes()]
+
+    def topic_names_and_types(self) -> list[tuple[str, list[str]]]:
+        """Return (topic, types) of every topic, action topics included."""
+        return list(self.topics(include_actions=True).items())
+
+    def service_names_and_types(self) -> list[tuple[str, list[str]]]:
+        """Return (service, types) of every service, action services included."""
+        return list(self.services(include_actions=True).items())
+
+    def action_names_and_types(self) -> list[tuple[str, list[str]]]:
+        """Return (action, types) of every action."""
+        return list(self.actions().items())
+
+    def _by_node(
+        self, kind: EntityKind, node_name: str, namespace: str
+    ) -> list[tuple[str, list[str]]]:
+        fqn = f"{namespace.rstrip('/')}/{node_name}"
+        result: dict[str, set[str]] = {}
+        for endpoint in self._endpoints((kind,)):
+            if endpoint.node == fqn:
+                result.setdefault(endpoint.name, set()).add(endpoint.type_name)
+        return [(name, sorted(types)) for name, types in sorted(result.items())]
+
+    def publisher_names_and_types_by_node(
+        self, node_name: str, namespace: str
+    ) -> list[tuple[str, list[str]]]:
+        """Return (topic, types) the node publishes."""
+        return self._by_node(EntityKind.PUBLISHER, node_name, namespace)
+
+    def subscriber_names_and_types_by_node(
+        self, node_name: str, namespace: str
+    ) -> list[tuple[str, list[str]]]:
+        """Return (topic, types) the node subscribes to."""
+        return self._by_node(EntityKind.SUBSCRIPTION, node_name, namespace)
+
+    def service_names_and_types_by_node(
+        self, node_name: str, namespace: str
+    ) -> list[tuple[str, list[str]]]:
+        """Return (service, types) the node serves."""
+        return self._by_node(EntityKind.SERVICE, node_name, namespace)
+
+    def client_names_and_types_by_node(
+        self, node_name: str, namespace: str
+    ) -> list[tuple[str, list[str]]]:
+        """Return (service, types) the node is a client of."""
+        return self._by_node(EntityKind.CLIENT, node_name, namespace)
+
+    def action_names_and_types_by_node(
+        self, node_name: str, namespace: str, role: str = "server"
+    ) -> list[tuple[str, list[str]]]:
+        """Return (action, types) the node serves (`role` "server") or is a client of."""
+        if role not in ("server", "client"):
+            raise ValueError(f"role must be 'server' or 'client', got {role!r}")
+        kind = EntityKind.PUBLISHER if role == "server" else EntityKind.SUBSCRIPTION
+        result = []
+        for topic, types in self._by_node(kind, node_name, namespace):
+            if topic.endswith(_ACTION_SUFFIX):
+                action_types = [
+                    t[: -len(_FEEDBACK_TYPE_SUFFIX)]
+                    for t in types
+                    if t.endswith(_FEEDBACK_TYPE_SUFFIX)
+                ]
+                if action_types:
+                    result.append((topic[: -len(_ACTION_SUFFIX)], action_types))
+        return result
+
     # -- waiting ---------------------------------------------------------------------------------
 
     def wait_for(self, condition: Callable[[GraphView], bool], timeout_s: float) -> bool:

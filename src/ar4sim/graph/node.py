@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph.callback_groups import CallbackGroup, MutuallyExclusiveCallbackGroup
+from ar4sim.graph.client import Client
 from ar4sim.graph.clock import Clock, ClockType, Time
 from ar4sim.graph.errors import ContextClosedError
 from ar4sim.graph.liveliness import DEFAULT_ENCLAVE, Announcement, EntityKind, EntityToken
@@ -22,9 +23,10 @@ from ar4sim.graph.parameters import (
     SetResult,
 )
 from ar4sim.graph.publisher import Publisher
-from ar4sim.graph.qos import QoSProfile, ReliabilityPolicy, as_profile
+from ar4sim.graph.qos import QoSProfile, ReliabilityPolicy, as_profile, qos_profile_services_default
 from ar4sim.graph.rate import Rate
 from ar4sim.graph.ros_args import parameter_overrides, parse_ros_args, resolve_node
+from ar4sim.graph.service import Service
 from ar4sim.graph.subscription import Subscription
 from ar4sim.graph.timer import Timer
 
@@ -116,8 +118,6 @@ class Node:
             self._start_parameter_services()
 
     def _start_parameter_services(self) -> None:
-        if not hasattr(self, "create_service"):
-            return
         from ar4sim.graph.parameter_service import ParameterEventPublisher, ParameterService
 
         self._parameter_services = [
@@ -248,6 +248,48 @@ class Node:
         self._track(subscription)
         return subscription
 
+    def create_service(
+        self,
+        srv_type: Any,
+        srv_name: str,
+        callback: Callable[[Any, Any], Any],
+        *,
+        qos_profile: QoSProfile | int = qos_profile_services_default,
+        callback_group: CallbackGroup | None = None,
+    ) -> Service:
+        """Answer `srv_type` requests on `srv_name` with `callback(request, response)`."""
+        self._check_alive()
+        service = Service(
+            self,
+            _type_name(srv_type),
+            self.resolve_service_name(srv_name),
+            callback,
+            as_profile(qos_profile),
+            callback_group or self.default_callback_group,
+        )
+        self._track(service)
+        return service
+
+    def create_client(
+        self,
+        srv_type: Any,
+        srv_name: str,
+        *,
+        qos_profile: QoSProfile | int = qos_profile_services_default,
+        callback_group: CallbackGroup | None = None,
+    ) -> Client:
+        """Return a client of `srv_type` for `srv_name`."""
+        self._check_alive()
+        client = Client(
+            self,
+            _type_name(srv_type),
+            self.resolve_service_name(srv_name),
+            as_profile(qos_profile),
+            callback_group or self.default_callback_group,
+        )
+        self._track(client)
+        return client
+
     def create_timer(
         self,
         timer_period_sec: float,
@@ -288,6 +330,14 @@ class Node:
         """Destroy `subscription`."""
         subscription.destroy()
 
+    def destroy_service(self, service: Service) -> None:
+        """Destroy `service`."""
+        service.destroy()
+
+    def destroy_client(self, client: Client) -> None:
+        """Destroy `client`."""
+        client.destroy()
+
     def destroy_timer(self, timer: Timer) -> None:
         """Destroy `timer`."""
         timer.destroy()
@@ -303,6 +353,18 @@ class Node:
         """Return the node's subscriptions."""
         with self._lock:
             return [e for e in self._entities if isinstance(e, Subscription)]
+
+    @property
+    def services(self) -> list[Service]:
+        """Return the node's services."""
+        with self._lock:
+            return [e for e in self._entities if isinstance(e, Service)]
+
+    @property
+    def clients(self) -> list[Client]:
+        """Return the node's clients."""
+        with self._lock:
+            return [e for e in self._entities if isinstance(e, Client)]
 
     @property
     def timers(self) -> list[Timer]:

@@ -1,0 +1,146 @@
+import threading
+import time
+
+import pytest
+
+from ar4sim.graph import (
+    Context,
+    GraphError,
+    Node,
+    ServiceCallError,
+    ServiceTimeoutError,
+    SingleThreadedExecutor,
+)
+
+ADD = "example_interfaces/srv/AddTwoInts"
+
+
+def spin_in_thread(executor: SingleThreadedExecutor) -> threading.Thread:
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    return thread
+
+
+def test_call_and_call_async_in_one_process(ctx: Context) -> None:
+    server = Node(ctx, "adder")
+    seen: list[tuple[int, int]] = []
+
+    def add(request, response):
+        seen.append((request.a, request.b))
+        response.sum = request.a + request.b
+        return response
+
+    server.create_service(ADD, "add_two_ints", add)
+    executor = SingleThreadedExecutor()
+    executor.add_node(server)
+    thread = spin_in_thread(executor)
+    try:
+        caller = Node(ctx, "caller")
+        client = caller.create_client(ADD, "/add_two_ints")
+        assert client.wait_for_service(2.0)
+        assert client.call(client.new_request(a=2, b=40), timeout_s=5.0).sum == 42
+        futures = [client.call_async(client.new_request(a=i, b=i)) for i in range(3)]
+        assert [f.wait(5.0) and f.result().sum for f in futures] == [0, 2, 4]
+        assert seen == [(2, 40), (0, 0), (1, 1), (2, 2)]
+    finally:
+        executor.shutdown()
+        thread.join(2.0)
+
+
+def test_service_that_never_answers_gives_a_clear_timeout(ctx: Context) -> None:
+    server = Node(ctx, "silent")
+    server.create_service(ADD, "silent_add", lambda req, res: res)  # never spun: never answers
+    client = Node(ctx, "impatient").create_client(ADD, "/silent_add")
+    assert client.wait_for_service(2.0)
+    started = time.monotonic()
+    with pytest.raises(ServiceTimeoutError, match="/silent_add .*no response within 0.3 s"):
+        client.call(client.new_request(a=1, b=2), timeout_s=0.3)
+    assert time.monotonic() - started < 2.0
+
+
+def test_wait_for_missing_service_returns_false(ctx: Context) -> None:
+    client = Node(ctx, "lonely").create_client(ADD, "/nobody_serves_this")
+    assert client.wait_for_service(0.2) is False
+    assert not client.service_is_ready()
+
+
+def test_failing_callback_answers_an_error_and_executor_goes_on(ctx: Context) -> None:
+    server = Node(ctx, "flaky")
+    calls = []
+
+    def flaky(request, response):
+        calls.append(request.a)
+        if request.a < 0:
+            raise ValueError("negative")
+        response.sum = request.a
+        return response
+
+    server.create_service(ADD, "flaky", flaky)
+    executor = SingleThreadedExecutor()
+    executor.add_node(server)
+    thread = spin_in_thread(executor)
+    try:
+        client = Node(ctx, "flaky_client").create_client(ADD, "/flaky")
+        with pytest.raises(ServiceCallError, match="negative"):
+            client.call(client.new_request(a=-1), timeout_s=5.0)
+        assert client.call(client.new_request(a=7), timeout_s=5.0).sum == 7
+        assert executor.error_count == 1
+    finally:
+        executor.shutdown()
+        thread.join(2.0)
+
+
+def test_request_of_wrong_type_is_refused(ctx: Context) -> None:
+    client = Node(ctx, "wrong").create_client(ADD, "/add")
+    with pytest.raises(GraphError, match="sends example_interfaces/srv/AddTwoInts_Request"):
+        client.call_async(ctx.store.new("std_msgs/msg/String"))
+
+
+def test_malformed_request_bytes_get_an_error_reply(ctx: Context) -> None:
+    import zenoh
+
+    server = Node(ctx, "strict")
+    service = server.create_service(ADD, "strict", lambda req, res: res)
+    replies = list(
+        ctx.session.get(
+            service.key,
+            target=zenoh.QueryTarget.ALL_COMPLETE,
+            payload=b"\x00\x01\x00\x00\x01",  # too short for two int64
+            timeout=2.0,
+        )
+    )
+    assert len(replies) == 1 and replies[0].err is not None
+    assert "unreadable" in replies[0].err.payload.to_string()
+    assert service.malformed_requests == 1
+
+
+CHILD_SERVER = """
+    from ar4sim.graph import Context, Node, SingleThreadedExecutor
+    with Context() as ctx:
+        node = Node(ctx, "remote_adder", namespace="/far")
+        served = []
+        def add(request, response):
+            served.append(1)
+            response.sum = request.a + request.b
+            return response
+        node.create_service("example_interfaces/srv/AddTwoInts", "add", add)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        print("ready", flush=True)
+        while len(served) < 2:
+            executor.spin_once(0.1)
+        executor.spin_once(0.2)
+        print("served", len(served), flush=True)
+"""
+
+
+def test_service_across_processes(ctx: Context, peer) -> None:
+    child = peer(CHILD_SERVER)
+    child.wait_line("ready")
+    client = Node(ctx, "near").create_client(ADD, "/far/add")
+    assert client.wait_for_service(5.0)
+    assert ctx.graph.service_servers("/far/add")[0].node == "/far/remote_adder"
+    assert client.call(client.new_request(a=20, b=22), timeout_s=5.0).sum == 42
+    future = client.call_async(client.new_request(a=1, b=1))
+    assert future.wait(5.0) and future.result().sum == 2
+    assert "served 2" in child.finish()
