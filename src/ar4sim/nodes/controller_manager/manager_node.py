@@ -153,15 +153,20 @@ class ControllerManagerNode:
         record = self.manager.load_controller(name, controller_type)
         from ar4sim.graph import Node
 
-        cnode = Node(self.graph, name, namespace=self.node.get_namespace(),
-                     parameter_overrides=dict(record.controller.raw_parameters),
-                     automatically_declare_parameters_from_overrides=True)
+        overrides = dict(record.controller.raw_parameters)
+        # ros2_control hands its own use_sim_time to every controller node
+        overrides["use_sim_time"] = bool(self.node.get_parameter("use_sim_time").value)
+        cnode = None
         try:
+            cnode = Node(self.graph, name, namespace=self.node.get_namespace(),
+                         parameter_overrides=overrides,
+                         automatically_declare_parameters_from_overrides=True)
             built = controller_node(cnode, record.controller, self.store)
-        except Exception:
-            cnode.destroy_node()
+        except Exception as exc:  # the graph's errors, bad parameter values: report, undo
+            if cnode is not None:
+                cnode.destroy_node()
             self.manager.unload_controller(name)
-            raise
+            raise ControlError(f"cannot create the node of controller '{name}': {exc}") from exc
         with self._lock:
             self._controller_nodes[name] = built
         self.executor.add_node(cnode)

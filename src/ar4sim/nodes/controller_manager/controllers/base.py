@@ -20,9 +20,6 @@ class ControllerNode:
         self.controller = controller
         self.store = store
 
-    def now_s(self) -> float:
-        """Return the node clock's time in seconds (sim time when use_sim_time)."""
-        return float(self.node.get_clock().now().nanoseconds) * 1e-9
 
     def close(self) -> None:
         """Detach from the controller and destroy the node."""

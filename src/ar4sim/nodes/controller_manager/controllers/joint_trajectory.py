@@ -48,8 +48,10 @@ class JointTrajectoryNode(ControllerNode):
             monitor_rate_hz=lambda: controller.params.double("action_monitor_rate"),
         )
 
+    # Stamps are judged against the time of the controller's last cycle: the loop's time (sim
+    # time in a world), whatever clock this node keeps.
     def _on_trajectory(self, msg: Any) -> None:
-        why = self.jtc.submit_trajectory(trajectory_from_msg(msg), self.now_s())
+        why = self.jtc.submit_trajectory(trajectory_from_msg(msg))
         if why is not None:
             self.node.get_logger().error(f"trajectory on ~/joint_trajectory ignored: {why}")
 
@@ -57,7 +59,7 @@ class JointTrajectoryNode(ControllerNode):
         self._state_pub.publish(controller_state_msg(self.store, sample))
 
     def _check(self, goal_msg: Any) -> str | None:
-        why = self.jtc.check_goal(trajectory_goal_from_msg(goal_msg), self.now_s())
+        why = self.jtc.check_goal(trajectory_goal_from_msg(goal_msg))
         if why is not None:
             self.node.get_logger().error(f"goal rejected: {why}")
         return why
