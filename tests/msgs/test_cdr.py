@@ -179,3 +179,12 @@ def test_serialize_refuses_another_type(store: TypeStore) -> None:
         store.serialize(store.new("std_msgs/msg/String"), "sensor_msgs/msg/JointState")
     with pytest.raises(UnknownTypeError):
         store.serialize(store.new("std_msgs/msg/String"), "std_msgs/msg/Nope")
+
+
+def test_rosbags_typestore_reads_what_the_store_writes(store: TypeStore) -> None:
+    rb = store.rosbags_typestore
+    act = store.action("control_msgs/action/FollowJointTrajectory")
+    msg = store.new(act.feedback_message)
+    msg.feedback.joint_names = ["joint_1"]
+    raw = store.serialize(msg, act.feedback_message)
+    assert rb.deserialize_cdr(raw, act.feedback_message).feedback.joint_names == ["joint_1"]

@@ -228,3 +228,12 @@ def test_fill_message_error_carries_path_and_type(store: TypeStore) -> None:
     assert err.value.path == "header.stamp.secs"
     assert err.value.type_name == "builtin_interfaces/msg/Time"
     assert "valid fields: sec, nanosec" in str(err.value)
+
+
+def test_non_messages_are_refused() -> None:
+    from ar4sim.msgs import NotAMessageError
+
+    with pytest.raises(NotAMessageError, match="expected a message"):
+        to_yaml(5)
+    with pytest.raises(NotAMessageError):
+        to_dict({"data": "hi"})

@@ -10,6 +10,7 @@ from .errors import (
     DeserializationError,
     FieldError,
     MessageError,
+    NotAMessageError,
     SerializationError,
     UnknownTypeError,
 )
@@ -22,6 +23,7 @@ __all__ = [
     "DeserializationError",
     "FieldError",
     "MessageError",
+    "NotAMessageError",
     "SerializationError",
     "ServiceType",
     "TypeStore",

@@ -38,6 +38,10 @@ class FieldError(MessageError, ValueError):
         super().__init__(f"{where}: {problem}")
 
 
+class NotAMessageError(MessageError, TypeError):
+    """A value given where a message (a store dataclass with ``__msgtype__``) belongs."""
+
+
 class SerializationError(MessageError, ValueError):
     """A message that cannot be written as CDR."""
 

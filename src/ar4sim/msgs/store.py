@@ -134,6 +134,15 @@ class TypeStore:
             name: self._make_action(name, *parts) for name, parts in parsed.actions.items()
         }
 
+    @property
+    def rosbags_typestore(self) -> Any:
+        """Return the rosbags Typestore underneath, for rosbags' own bag readers and writers.
+
+        It holds every type of this store; register nothing into it, or this store and it
+        would disagree.
+        """
+        return self._rb
+
     # -- building ---------------------------------------------------------------------------
 
     def _collect_kinds(self, parsed: ParsedInterfaces) -> dict[str, str]:

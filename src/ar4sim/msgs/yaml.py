@@ -16,7 +16,7 @@ import yaml
 from rosbags.interfaces import Nodetype
 from rosbags.typesys.base import normalize_fieldname
 
-from .errors import FieldError
+from .errors import FieldError, NotAMessageError
 from .store import NUMPY_DTYPES, TypeStore, default_store
 from .values import base_value, describe
 
@@ -95,7 +95,9 @@ def _message_dict(msg: Any, store: TypeStore, options: _Options) -> dict[str, An
     """Return a message as an ordered dict of its fields."""
     name = getattr(msg, "__msgtype__", None)
     if not isinstance(name, str):
-        raise TypeError(f"expected a message, got {type(msg).__name__}")
+        raise NotAMessageError(
+            f"expected a message (e.g. from store.new('std_msgs/msg/String')), got {describe(msg)}"
+        )
     out: dict[str, Any] = {}
     for fname, desc in store.fields(name):
         out[fname] = _convert(getattr(msg, normalize_fieldname(fname)), desc, store, options)
