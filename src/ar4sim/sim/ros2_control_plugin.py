@@ -9,8 +9,9 @@ its update_rate in simulated time as a BEFORE_STEP hook of the world.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ar4sim.sim.control_loop import ControlLoop
 from ar4sim.sim.errors import SpawnError
@@ -20,6 +21,7 @@ from ar4sim.sim.world import HookHandle, HookStage, World
 
 if TYPE_CHECKING:
     from ar4sim.control.controller_manager import ControllerManager
+    from ar4sim.control.hardware.plugins import HardwareFactory
     from ar4sim.description.urdf import GazeboPlugin
 
 # Plugin names of gz_ros2_control (Gazebo Sim) and its Ignition-era spelling.
@@ -38,15 +40,22 @@ class PluginConfig:
     parameter_files: tuple[str, ...]
 
 
+MakeManager = Callable[[str, "PluginConfig", dict[str, object], dict[str, "HardwareFactory"]], Any]
+"""Build a robot's manager from (URDF, plugin config, manager parameters, hardware); return an
+object whose `.manager` is the ControllerManager (a node that serves it, say)."""
+
+
 @dataclass
 class RobotControl:
-    """A robot's controller manager and the world hook that drives it."""
+    """A robot's controller manager, the world hook that drives it, and who serves it."""
 
     model: ModelInfo
     config: PluginConfig
     manager: ControllerManager
     loop: ControlLoop
     hook: HookHandle
+    owner: Any = None
+    """What `make_manager` returned (None when the manager is bare)."""
 
     @property
     def node_name(self) -> str:
@@ -91,23 +100,34 @@ def manager_parameters(config: PluginConfig) -> dict[str, object]:
 
 
 def attach_controller_manager(
-    world: World, model: ModelInfo, urdf: str, config: PluginConfig
+    world: World,
+    model: ModelInfo,
+    urdf: str,
+    config: PluginConfig,
+    make_manager: MakeManager | None = None,
 ) -> RobotControl:
-    """Create the robot's ControllerManager with simulated hardware and hook it into the world."""
+    """Create the robot's controller manager with simulated hardware and hook it into the world.
+
+    Without `make_manager` the manager is a bare ControllerManager (no graph).
+    """
     from ar4sim.control.controller_manager import ControllerManager
     from ar4sim.control.errors import ControlError
     from ar4sim.control.hardware.component_parser import parse_joint_limits
 
+    parameters = manager_parameters(config)
+    hardware = sim_hardware(world, parse_joint_limits(urdf), model.joint_prefix)
+    owner: Any = None
     try:
-        manager = ControllerManager(
-            urdf,
-            parameters=manager_parameters(config),
-            hardware=sim_hardware(world, parse_joint_limits(urdf), model.joint_prefix),
-            namespace=config.namespace,
-        )
+        if make_manager is None:
+            manager = ControllerManager(
+                urdf, parameters=parameters, hardware=hardware, namespace=config.namespace
+            )
+        else:
+            owner = make_manager(urdf, config, parameters, hardware)
+            manager = owner.manager
     except ControlError as exc:
         raise SpawnError(f"controller manager of '{model.name}': {exc}") from exc
     loop = ControlLoop(manager.cycle, manager.update_rate, f"{config.namespace}/controller_manager")
     hook = world.add_hook(HookStage.BEFORE_STEP, loop, loop.name)
     world.add_hook(HookStage.RESET, loop.reset, f"{loop.name} reset")
-    return RobotControl(model, config, manager, loop, hook)
+    return RobotControl(model, config, manager, loop, hook, owner)

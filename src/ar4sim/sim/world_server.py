@@ -3,7 +3,8 @@
 It owns a World and the thread that steps it, and offers (for world `<name>`):
 
 - `/clock` (rosgraph_msgs/msg/Clock): the simulated time, every step (at most once per
-  millisecond of wall time, so an unpaced world does not flood the graph);
+  millisecond of wall time, so an unpaced world does not flood the graph), and every 0.1 s of
+  wall time while the world is paused;
 - `/world/<name>/pose/info` (tf2_msgs/msg/TFMessage): every model's pose in the world frame
   (`world` → model name), at `pose_publish_rate` Hz of simulated time;
 - `/world/<name>/control` (ros_gz_interfaces/srv/ControlWorld): `pause` true/false pauses or
@@ -14,8 +15,8 @@ It owns a World and the thread that steps it, and offers (for world `<name>`):
 - parameter `real_time_factor` (double, ≥ 0; 0 = as fast as possible), dynamic.
 
 A spawned robot whose URDF carries the gz_ros2_control plugin gets a controller manager in the
-plugin's namespace (see `ros2_control_plugin`); `on_robot` is told, so the executable can give
-it its ROS interface.
+plugin's namespace (see `ros2_control_plugin`), built by `make_manager` (the executable passes
+one that gives it its ROS interface); `on_robot` is told of each.
 """
 
 from __future__ import annotations
@@ -28,7 +29,12 @@ from typing import TYPE_CHECKING, Any
 
 from ar4sim.sim.errors import SimError
 from ar4sim.sim.pose import Pose
-from ar4sim.sim.ros2_control_plugin import RobotControl, attach_controller_manager, find_plugin
+from ar4sim.sim.ros2_control_plugin import (
+    MakeManager,
+    RobotControl,
+    attach_controller_manager,
+    find_plugin,
+)
 from ar4sim.sim.sdf import ModelInfo
 from ar4sim.sim.world import NS_PER_S, HookStage, StepStatus, World
 
@@ -39,6 +45,8 @@ NODE_NAME = "gz_server"
 CLOCK_TOPIC = "/clock"
 # Wall time between two /clock messages at least (s): enough for any sim-time node.
 _MIN_CLOCK_WALL_PERIOD_S = 0.001
+# While paused, /clock repeats at this wall period (s).
+_IDLE_CLOCK_PERIOD_S = 0.1
 
 OnRobot = Callable[[RobotControl], Any]
 
@@ -67,6 +75,7 @@ class WorldServer:
         world: World,
         cli_args: list[str] | None = None,
         on_robot: OnRobot | None = None,
+        make_manager: MakeManager | None = None,
         pose_publish_rate_hz: float = 50.0,
     ) -> None:
         from ar4sim.graph import Node
@@ -78,6 +87,7 @@ class WorldServer:
         self.logger = self.node.get_logger()
         self.robots: list[RobotControl] = []
         self._on_robot = on_robot
+        self._make_manager = make_manager
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._last_clock_wall = 0.0
@@ -109,12 +119,22 @@ class WorldServer:
             target=self.world.run, args=(self._stop, self._report), name="world", daemon=True
         )
         self._thread.start()
+        self._idle_thread = threading.Thread(target=self._idle_clock, name="world-clock",
+                                             daemon=True)
+        self._idle_thread.start()
+
+    def _idle_clock(self) -> None:
+        """Repeat /clock while the world stands still, so late subscribers learn the time."""
+        while not self._stop.wait(_IDLE_CLOCK_PERIOD_S):
+            if time.monotonic() - self._last_clock_wall >= _IDLE_CLOCK_PERIOD_S:
+                self._publish_clock(force=True)
 
     def close(self) -> None:
         """Stop the world thread and the node."""
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=5.0)
+            self._idle_thread.join(timeout=5.0)
         for robot in self.robots:
             self.world.remove_hook(robot.hook)
         destroy = getattr(self.node, "destroy_node", None)
@@ -239,7 +259,9 @@ class WorldServer:
             info = self.world.spawn_urdf(name, text, where)
             config = find_plugin(text)
             if config is not None:
-                robot = attach_controller_manager(self.world, info, text, config)
+                robot = attach_controller_manager(
+                    self.world, info, text, config, self._make_manager
+                )
                 self.robots.append(robot)
                 if self._on_robot is not None:
                     self._on_robot(robot)

@@ -115,7 +115,7 @@ def main(run: RunContext) -> int:
     waiting = {s.topic for s in served}
     try:
         while not run.shutdown.is_set():
-            present = _published_topics(node)
+            present = _published_topics(run.graph.graph)
             for topic in sorted(waiting & present):
                 log.info(f"bridging '{topic}' (published by the world server)")
                 waiting.discard(topic)
@@ -127,9 +127,9 @@ def main(run: RunContext) -> int:
     return 0
 
 
-def _published_topics(node: Any) -> set[str]:
+def _published_topics(graph: Any) -> set[str]:
     try:
-        return {name for name, _ in node.get_topic_names_and_types()}
+        return {name for name, _ in graph.topic_names_and_types()}
     except Exception:  # noqa: BLE001 - a graph query failing only delays the report
         time.sleep(0.1)
         return set()

@@ -104,11 +104,11 @@ def wait_for_topic_text(node: Any, topic: str, shutdown: Any) -> str | None:
     return received[0] if received else None
 
 
-def find_world(node: Any, shutdown: Any) -> str | None:
+def find_world(node: Any, graph: Any, shutdown: Any) -> str | None:
     """Return the name of the one world whose create service is on the graph."""
     nag = time.monotonic() + _NAG_PERIOD_S
     while not shutdown.is_set():
-        names = [n for n, _ in node.get_service_names_and_types()]
+        names = [n for n, _ in graph.service_names_and_types()]
         worlds = sorted({n.split("/")[2] for n in names
                          if n.startswith("/world/") and n.endswith("/create")})
         if len(worlds) == 1:
@@ -142,7 +142,7 @@ def main(run: RunContext) -> int:
             if got is None:
                 return 1
             text = got
-        world = options.world or find_world(node, run.shutdown)
+        world = options.world or find_world(node, run.graph.graph, run.shutdown)
         if not world:
             return 1
         store = default_store()

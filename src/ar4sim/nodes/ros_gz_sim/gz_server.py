@@ -14,11 +14,12 @@ import logging
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from ar4sim.control.hardware.plugins import HardwareFactory
     from ar4sim.nodes.registry import RunContext
-    from ar4sim.sim.ros2_control_plugin import RobotControl
+    from ar4sim.sim.ros2_control_plugin import PluginConfig
 
 _LOG = logging.getLogger("gz_server")
 # Gazebo's own empty world, for a server started without a world file.
@@ -113,15 +114,16 @@ def main(run: RunContext) -> int:
         _LOG.error(str(exc))
         return 2 if isinstance(exc, GzArgsError) else 1
     _LOG.setLevel(_VERBOSITY[options.verbosity])
-    managers: list[object] = []
-    executor = MultiThreadedExecutor()
+    managers: list[Any] = []
 
-    def on_robot(robot: RobotControl) -> None:
-        served = _manager_node(run, robot)
+    def make_manager(urdf: str, config: PluginConfig, parameters: dict[str, object],
+                     hardware: dict[str, HardwareFactory]) -> Any:
+        served = _manager_node(run, urdf, config, parameters, hardware)
         managers.append(served)
-        executor.add_node(served.node)  # type: ignore[attr-defined]
+        return served
 
-    server = WorldServer(run.graph, world, cli_args=run.argv, on_robot=on_robot)
+    server = WorldServer(run.graph, world, cli_args=run.argv, make_manager=make_manager)
+    executor = MultiThreadedExecutor()
     executor.add_node(server.node)
     server.start(paused=not options.run)
     _LOG.info("world '%s' %s (step %.4f s, real-time factor %s)", world.name,
@@ -134,15 +136,21 @@ def main(run: RunContext) -> int:
     finally:
         server.close()
         for served in managers:
-            close = getattr(served, "close", None)
-            if close is not None:
-                close()
+            served.shutdown()
         executor.shutdown()
     return 0
 
 
-def _manager_node(run: RunContext, robot: RobotControl) -> object:
-    """Give a robot's controller manager its ROS interface (services, controller topics)."""
-    from ar4sim.nodes.controller_manager import manager_node
+def _manager_node(
+    run: RunContext, urdf: str, config: PluginConfig, parameters: dict[str, object],
+    hardware: dict[str, HardwareFactory],
+) -> Any:
+    """Return a robot's controller manager node, serving from threads of its own."""
+    from ar4sim.nodes.controller_manager.manager_node import ControllerManagerNode
 
-    return manager_node.serve(run.graph, robot.manager, robot.config.namespace)
+    node = ControllerManagerNode(
+        run.graph, urdf, namespace=config.namespace,
+        parameters={**parameters, "use_sim_time": True}, hardware=hardware,
+    )
+    node.spin_in_background()
+    return node

@@ -1,0 +1,147 @@
+"""The world server on the graph: /clock, world control, real-time factor, spawning by `create`."""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+import pytest
+
+from ar4sim.description.xacro import process_xacro
+from ar4sim.graph import Context, Node, Parameter, SingleThreadedExecutor, qos_profile_latched
+from ar4sim.nodes.registry import RunContext
+from ar4sim.nodes.ros_gz_sim import create
+from ar4sim.packages.index import get_package_share_directory
+from ar4sim.sim.world import World
+from ar4sim.sim.world_server import WorldServer, control_service, create_service
+
+
+@pytest.fixture
+def context() -> Iterator[Context]:
+    ctx = Context()
+    yield ctx
+    ctx.close()
+
+
+@pytest.fixture
+def server(context: Context) -> Iterator[WorldServer]:
+    world = World.from_file(
+        get_package_share_directory("annin_ar4_gazebo") / "worlds" / "empty.world", environ={})
+    srv = WorldServer(context, world)
+    executor = SingleThreadedExecutor()
+    executor.add_node(srv.node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    srv.start(paused=True)
+    yield srv
+    srv.close()
+    executor.shutdown()
+    spinner.join(timeout=5)
+
+
+def _spin_until(node: Node, done: Callable[[], bool], timeout_s: float = 5.0) -> bool:
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    deadline = time.monotonic() + timeout_s
+    while not done() and time.monotonic() < deadline:
+        executor.spin_once(timeout_s=0.05)
+    executor.shutdown()
+    return done()
+
+
+def _control(context: Context, node: Node, **fields: Any) -> bool:
+    client = node.create_client("ros_gz_interfaces/srv/ControlWorld", control_service("default"))
+    assert client.wait_for_service(5.0)
+    request = context.store.new("ros_gz_interfaces/srv/ControlWorld_Request")
+    for key, value in fields.items():
+        if key == "reset_all":
+            request.world_control.reset.all = value
+        else:
+            setattr(request.world_control, key, value)
+    return bool(client.call(request, timeout_s=5.0).success)
+
+
+def test_clock_and_world_control(context: Context, server: WorldServer) -> None:
+    probe = Node(context, "probe")
+    stamps: list[int] = []
+    probe.create_subscription("rosgraph_msgs/msg/Clock", "/clock",
+                              lambda m: stamps.append(m.clock.sec * 10**9 + m.clock.nanosec), 10)
+    world = server.world
+    # Started paused: only the first clock message (t = 0) comes.
+    assert _spin_until(probe, lambda: bool(stamps))
+    assert world.time_ns == 0
+    assert _control(context, probe, multi_step=250)
+    assert world.time_ns == 250_000_000 and world.paused
+    assert _spin_until(probe, lambda: stamps[-1] == 250_000_000)
+    assert _control(context, probe, pause=False)
+    assert _spin_until(probe, lambda: stamps[-1] > 400_000_000)
+    assert stamps == sorted(stamps)
+    assert _control(context, probe, pause=True)
+    held = world.time_ns
+    time.sleep(0.1)
+    assert world.time_ns == held
+    assert _control(context, probe, reset_all=True, pause=True)
+    assert world.time_ns == 0
+
+
+def test_real_time_factor_is_a_parameter(context: Context, server: WorldServer) -> None:
+    results = server.node.set_parameters([Parameter("real_time_factor", 0.0)])
+    assert results[0].successful
+    assert server.world.real_time_factor == 0.0
+    refused = server.node.set_parameters([Parameter("real_time_factor", -1.0)])
+    assert not refused[0].successful and ">= 0" in refused[0].reason
+    assert server.world.real_time_factor == 0.0
+
+
+def _ar4(namespace: str) -> str:
+    controllers = get_package_share_directory("annin_ar4_driver") / "config" / "controllers.yaml"
+    return process_xacro(
+        get_package_share_directory("annin_ar4_description") / "urdf" / "ar_gazebo.urdf.xacro",
+        {"ar_model": "mk3", "namespace": namespace, "simulation_controllers": str(controllers)})
+
+
+def test_create_spawns_two_arms_from_their_description_topics(
+    context: Context, server: WorldServer
+) -> None:
+    publisher_node = Node(context, "descriptions")
+    for namespace in ("/left", "/right"):
+        pub = publisher_node.create_publisher(
+            "std_msgs/msg/String", f"{namespace}/robot_description", qos_profile_latched)
+        pub.publish(context.store.new("std_msgs/msg/String", data=_ar4(namespace)))
+    codes: dict[str, int] = {}
+
+    def run_create(namespace: str, x: str) -> None:
+        run = RunContext(argv=["-name", f"{namespace}_arm", "-topic",
+                               f"{namespace}/robot_description", "-x", x, "-y", "0", "-z", "0"],
+                         graph=context)
+        codes[namespace] = create.main(run)
+
+    threads = [threading.Thread(target=run_create, args=a)
+               for a in (("/left", "-0.5"), ("/right", "0.5"))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=30)
+    assert codes == {"/left": 0, "/right": 0}
+    world = server.world
+    assert sorted(m.name for m in world.models) == ["/left_arm", "/right_arm"]
+    assert world.model_pose("/left_arm").position == pytest.approx((-0.5, 0.0, 0.0))
+    assert sorted(r.node_name for r in server.robots) == [
+        "/left/controller_manager", "/right/controller_manager"]
+    assert create_service(world.name) == "/world/default/create"
+    world.step(1000)
+    np.testing.assert_allclose(world.data.qpos, 0.0, atol=1e-6)  # both arms stay put
+    assert all(r.loop.cycles == 60 for r in server.robots)
+
+
+def test_create_without_a_world_server_and_bad_models_fail_cleanly(
+    context: Context, server: WorldServer
+) -> None:
+    run = RunContext(argv=["-name", "blob", "-string", "<robot name='blob'><oops></robot>"],
+                     graph=context)
+    assert create.main(run) == 1
+    assert create.main(RunContext(argv=["-name", "x"], graph=context)) == 2
+    assert server.world.models == []
