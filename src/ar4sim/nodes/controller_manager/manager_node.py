@@ -55,10 +55,8 @@ class ControllerManagerNode:
                          allow_undeclared_parameters=True,
                          automatically_declare_parameters_from_overrides=True)
         self.log = self.node.get_logger()
-        own = dict(parameters or {})
-        for key, value in own.items():
-            if not self.node.has_parameter(key):
-                self.node.declare_parameter(key, value)
+        self._own = dict(parameters or {})
+        self._set_own_parameters()
         if not self.node.has_parameter("update_rate"):
             self.node.declare_parameter("update_rate", 100)
         self.manager = ControllerManager(
@@ -93,8 +91,24 @@ class ControllerManagerNode:
                        f"{failure.reason}")
 
     # parameters -----------------------------------------------------------------------------
+    def _set_own_parameters(self) -> None:
+        """Put the given parameters on the node, so that `ros2 param` shows what is used."""
+        from ar4sim.graph import GraphError, Parameter
+
+        for key, value in list(self._own.items()):
+            try:
+                if self.node.has_parameter(key):
+                    self.node.set_parameters([Parameter(key, value)])
+                else:
+                    self.node.declare_parameter(key, value)
+            except GraphError as exc:
+                # an empty list has no parameter type: the manager still reads it from _own
+                self.log.debug(f"parameter {key} kept off the node: {exc}")
+            else:
+                del self._own[key]
+
     def _node_parameters(self) -> dict[str, Any]:
-        values: dict[str, Any] = {}
+        values: dict[str, Any] = dict(self._own)
         for name in self.node.parameter_store.names():
             values[name] = self.node.get_parameter(name).value
         return values
