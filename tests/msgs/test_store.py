@@ -472,6 +472,15 @@ def test_schema_text_layout(store: TypeStore) -> None:
 
 # Hashes compiled into Jazzy-era generated C headers (rosidl_generator_c type hash constants).
 BUILT_HASHES = {
+    "moveit_msgs/msg/ServoStatus": (
+        "RIHS01_882a75f7648d6f8a9bf528e4787f51c58f2d5d88b702e450443d99f270e6936b"
+    ),
+    "control_msgs/msg/JointJog": (
+        "RIHS01_ba249455a20f70168a1acb7bf43b776b72ff1f7eb5fc4cfea443f749e963c6e7"
+    ),
+    "control_msgs/msg/DynamicJointState": (
+        "RIHS01_18024c98a62697680f581108eeed40b28fb4542fa0ac5a8e36f56c62b6813d26"
+    ),
     "controller_manager_msgs/srv/ListControllers": (
         "RIHS01_4f8e36bb1fa5afdeba45c2d56ae6a2097b1493a253f961dd6290c085033bd189"
     ),
