@@ -114,3 +114,52 @@ def test_cli_reports_a_missing_manager(ctx, capsys):
     code = cli_main(["control", "list_controllers", "-c", "/ghost", "--timeout", "0.3"])
     assert code == 1
     assert "controller manager /ghost not found" in capsys.readouterr().err
+
+
+def test_spawner_inactive_then_group_activation(ctx, manager):
+    assert spawn(ctx, "joint_state_broadcaster", "arm_position", "--inactive",
+                 "-c", "/left/controller_manager", "--controller-manager-timeout", "5") == 0
+    assert [r.state.label for r in manager.manager.controllers()] == ["inactive", "inactive"]
+    assert spawn(ctx, "joint_state_broadcaster", "arm_position", "--activate-as-group",
+                 "-c", "/left/controller_manager") == 0
+    assert [r.state.label for r in manager.manager.controllers()] == ["active", "active"]
+
+
+def test_spawner_unload_on_kill_removes_what_it_started(ctx, manager):
+    run = RunContext(argv=["arm_position", "-u", "-c", "/left/controller_manager",
+                           "--controller-manager-timeout", "5"], graph=ctx)
+    result = {}
+    thread = threading.Thread(target=lambda: result.setdefault("code", spawner.main(run)))
+    thread.start()
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline:
+        loaded = {r.name: r.state.label for r in manager.manager.controllers()}
+        if loaded.get("arm_position") == "active":
+            break
+        time.sleep(0.02)
+    assert loaded.get("arm_position") == "active"
+    run.shutdown.set()
+    thread.join(10)
+    assert result["code"] == 0
+    assert manager.manager.controllers() == []
+
+
+def test_cli_load_and_set_controller_state(ctx, manager, capsys):
+    cm = ["-c", "/left/controller_manager"]
+    assert cli_main(["control", "load_controller", "arm_position", "--set-state", "inactive",
+                     *cm]) == 0
+    out = capsys.readouterr().out
+    assert "Successfully loaded controller arm_position" in out
+    assert "Successfully configured arm_position" in out
+    assert cli_main(["control", "set_controller_state", "arm_position", "active", *cm]) == 0
+    assert "Successfully activated arm_position" in capsys.readouterr().out
+    assert manager.manager.get("arm_position").state.label == "active"
+    assert cli_main(["control", "load_controller", "nothing", *cm]) == 1
+    assert "Error loading controller nothing" in capsys.readouterr().err
+    assert cli_main(["control", "list_controller_types", *cm]) == 0
+    types = capsys.readouterr().out
+    assert "joint_trajectory_controller/JointTrajectoryController" in types
+    assert "controller_interface::ControllerInterface" in types
+    assert cli_main(["control", "list_hardware_components", *cm]) == 0
+    comps = capsys.readouterr().out
+    assert "\tname: mk1" in comps and "\tstate: id=3 label=active" in comps
