@@ -138,11 +138,11 @@ class RobotStatePublisher:
 
 def main(run: RunContext) -> int:
     """Run robot_state_publisher until shutdown; return 1 when it cannot start."""
-    from ar4sim.graph import SingleThreadedExecutor
+    from ar4sim.graph import GraphError, SingleThreadedExecutor
 
     try:
         rsp = RobotStatePublisher(run.graph, cli_args=run.argv)
-    except RobotStatePublisherError as exc:
+    except (RobotStatePublisherError, GraphError) as exc:
         import logging
 
         logging.getLogger("robot_state_publisher").error(str(exc))
