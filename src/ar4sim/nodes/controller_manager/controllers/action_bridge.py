@@ -31,6 +31,7 @@ class ActionBridge:
         result: Callable[[Any], Any],
         monitor_rate_hz: Callable[[], float],
     ) -> None:
+        from ar4sim.graph import ReentrantCallbackGroup
         from ar4sim.graph.action import ActionServer
 
         self._check = check
@@ -39,8 +40,9 @@ class ActionBridge:
         self._feedback = feedback
         self._result = result
         self._rate = monitor_rate_hz
+        # reentrant: a new goal (preempting) must be taken while the old goal's execute waits
         self.server = ActionServer(
-            node, action_type, name, self._execute,
+            node, action_type, name, self._execute, callback_group=ReentrantCallbackGroup(),
             goal_callback=self._on_goal, cancel_callback=self._on_cancel,
         )
 
