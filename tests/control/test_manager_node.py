@@ -163,3 +163,35 @@ def test_cli_load_and_set_controller_state(ctx, manager, capsys):
     assert cli_main(["control", "list_hardware_components", *cm]) == 0
     comps = capsys.readouterr().out
     assert "\tname: mk1" in comps and "\tstate: id=3 label=active" in comps
+
+
+def test_ros2_control_node_takes_the_description_from_its_topic(ctx):
+    from ar4sim.graph import QoSProfile
+    from ar4sim.graph.qos import DurabilityPolicy
+    from ar4sim.nodes.controller_manager import ros2_control_node
+
+    publisher_node = Node(ctx, "description_publisher", namespace="/solo")
+    qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub = publisher_node.create_publisher("std_msgs/msg/String", "robot_description", qos)
+    pub.publish(ctx.store.new("std_msgs/msg/String", data=ar4_urdf(gripper=False)))
+    run = RunContext(argv=["--ros-args", "-r", "__ns:=/solo", "-p", "update_rate:=40"],
+                     graph=ctx)
+    thread = threading.Thread(target=ros2_control_node.main, args=(run,))
+    thread.start()
+    try:
+        assert spawn(ctx, "arm_state", "-c", "/solo/controller_manager",
+                     "--controller-manager-timeout", "5") == 1  # no type given for it
+        client = publisher_node.create_client(
+            "controller_manager_msgs/srv/ListHardwareComponents",
+            "/solo/controller_manager/list_hardware_components")
+        deadline = time.monotonic() + 5
+        names = []
+        while time.monotonic() < deadline and not names:
+            names = [c.name for c in client.call(client.new_request(), 5.0).component]
+            time.sleep(0.05)
+        assert names == ["mk1"]
+    finally:
+        run.shutdown.set()
+        thread.join(5)
+        publisher_node.destroy_node()
+    assert not thread.is_alive()

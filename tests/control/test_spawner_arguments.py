@@ -66,3 +66,12 @@ def test_param_file_sections_for_a_controller(tmp_path):
     section = controller_sections(str(path), "/left/jtc")
     assert section["type"] == "joint_trajectory_controller/JointTrajectoryController"
     assert controller_sections(str(path), "/left/gripper") is None
+
+
+def test_unreadable_param_file_is_a_clear_error(tmp_path):
+    with pytest.raises(SpawnerError, match="--param-file .*missing.yaml"):
+        controller_sections(str(tmp_path / "missing.yaml"), "/jtc")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("jtc: [unclosed\n")
+    with pytest.raises(SpawnerError, match="not valid YAML"):
+        controller_sections(str(bad), "/jtc")

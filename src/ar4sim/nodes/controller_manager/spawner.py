@@ -103,10 +103,15 @@ def parse_arguments(argv: Sequence[str], named_args: dict[str, str] | None = Non
 
 def controller_sections(path: str, controller_fqn: str) -> dict[str, Any] | None:
     """Return the parameters file `path` gives the controller node, or None when no section."""
+    from ar4sim.graph import GraphError
     from ar4sim.graph.param_files import load_params_file, node_pattern_matches
 
+    try:
+        sections = load_params_file(path)
+    except GraphError as exc:
+        raise SpawnerError(f"--param-file {path}: {exc}") from exc
     found: dict[str, Any] | None = None
-    for pattern, params in load_params_file(path).items():
+    for pattern, params in sections.items():
         if node_pattern_matches(pattern, controller_fqn):
             found = {**(found or {}), **params}
     return found
