@@ -1,10 +1,12 @@
 """Real-time factor of the dual-arm world: the full step vs raw mj_step of the same model.
 
-Full: the shipped empty world, two AR4 arms spawned from the real xacro at x = ∓0.5 m, each with
-its controller manager (joint_state_broadcaster, joint_trajectory_controller, gripper_controller)
-at 60 Hz on MuJoCo-backed hardware, both arms following back-and-forth trajectories, the world
-unpaced (AR4SIM_RTF=0). Raw: `mj_step` alone on a copy of the same compiled model. Prints one
-JSON line: full_rtf, raw_rtf, ratio (goals: full_rtf >= 20, ratio >= 0.5).
+Full: the shipped empty world served by the world server (/clock and model poses published on
+a graph of its own: a free loopback port, a random ROS domain), two AR4 arms spawned from the
+real xacro at x = ∓0.5 m, each with its controller manager (joint_state_broadcaster,
+joint_trajectory_controller, gripper_controller) at 60 Hz on MuJoCo-backed hardware, both arms
+following back-and-forth trajectories, the world unpaced (AR4SIM_RTF=0). Raw: `mj_step` alone
+on a copy of the same compiled model. Prints one JSON line: full_rtf, raw_rtf, ratio (goals:
+full_rtf >= 20, ratio >= 0.5).
 """
 
 from __future__ import annotations
@@ -12,6 +14,8 @@ from __future__ import annotations
 import json
 import math
 import os
+import random
+import socket
 import time
 
 import mujoco
@@ -62,8 +66,23 @@ def send_trajectory(robot: RobotControl, sign: float, now_s: float) -> None:
     assert why is None, why
 
 
+def isolate_graph() -> None:
+    """Put the bench's graph on a free loopback port and a domain no user runs."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    os.environ["AR4SIM_ROUTER"] = f"tcp/127.0.0.1:{port}"
+    os.environ["ROS_DOMAIN_ID"] = str(random.randint(201, 230))
+
+
 def main() -> None:
+    from ar4sim.graph import Context
+    from ar4sim.sim.world_server import WorldServer
+
+    isolate_graph()
+    context = Context()
     world, robots = build_world()
+    server = WorldServer(context, world)
     steps = round(SIM_SECONDS / world.step_size_s)
     chunk = 2000  # 2 s of sim time: each trajectory lasts 2 s, then the next one goes
     start = time.perf_counter()
@@ -87,6 +106,8 @@ def main() -> None:
         mujoco.mj_step(model, data)
     raw_wall = time.perf_counter() - start
 
+    server.close()
+    context.close()
     sim_s = steps * world.step_size_s
     full_rtf, raw_rtf = sim_s / full_wall, sim_s / raw_wall
     print(json.dumps({"full_rtf": round(full_rtf, 2), "raw_rtf": round(raw_rtf, 2),
