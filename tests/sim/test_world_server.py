@@ -145,3 +145,42 @@ def test_create_without_a_world_server_and_bad_models_fail_cleanly(
     assert create.main(run) == 1
     assert create.main(RunContext(argv=["-name", "x"], graph=context)) == 2
     assert server.world.models == []
+
+
+BOX = """<sdf version="1.6"><model name="crate"><link name="l"><inertial><mass>1</mass>
+<inertia><ixx>0.01</ixx><iyy>0.01</iyy><izz>0.01</izz></inertia></inertial>
+<collision name="c"><geometry><box><size>0.1 0.1 0.1</size></box></geometry></collision>
+</link></model></sdf>"""
+
+
+def test_create_from_an_sdf_file_with_renaming(
+    context: Context, server: WorldServer, tmp_path: Any
+) -> None:
+    path = tmp_path / "crate.sdf"
+    path.write_text(BOX)
+    argv = ["-file", str(path), "-x", "1", "-z", "0.5", "-Y", "1.5707963267948966"]
+    assert create.main(RunContext(argv=argv, graph=context)) == 0
+    # The same name again is refused, unless renaming is allowed.
+    assert create.main(RunContext(argv=argv, graph=context)) == 1
+    assert create.main(RunContext(argv=[*argv, "-allow_renaming", "true"], graph=context)) == 0
+    world = server.world
+    assert [m.name for m in world.models] == ["crate", "crate_1"]
+    pose = world.model_pose("crate")
+    assert pose.position == pytest.approx((1.0, 0.0, 0.5))
+    assert pose.quaternion == pytest.approx((2 ** -0.5, 0.0, 0.0, 2 ** -0.5))
+
+
+def test_reset_puts_spawned_arms_back_and_restarts_their_loops(
+    context: Context, server: WorldServer
+) -> None:
+    world = server.world
+    server.spawn(text=_ar4("/left"), name="/left_arm")
+    robot = server.robots[0]
+    world.data.qpos[1] = 0.3  # as if the arm had moved
+    world.step(500)
+    assert robot.loop.cycles == 30
+    probe = Node(context, "probe")
+    assert _control(context, probe, reset_all=True, pause=True)
+    assert world.time_ns == 0 and world.data.qpos[1] == 0.0
+    world.step(1)
+    assert robot.loop.cycles == 1
