@@ -104,3 +104,21 @@ def test_position_command_outside_min_max_is_clamped(ar4_urdf: str) -> None:
 def _read(systems: list[MujocoSystem], world: World) -> None:
     for s in systems:
         s.read(world.time_s, 0.0)
+
+
+def test_servo_moves_no_faster_than_the_urdf_velocity_limit(ar4_urdf: str) -> None:
+    world = _empty_world()
+    world.spawn_urdf("arm", ar4_urdf, Pose())
+    systems = _hardware(world, ar4_urdf, "arm/")
+    commands = {h.name: h for s in systems for h in s.export_command_interfaces()}
+    states = {h.name: h for s in systems for h in s.export_state_interfaces()}
+    commands["joint_1/position"].set_value(2.5)
+    fastest = 0.0
+    for _ in range(200):
+        for s in systems:
+            s.write(world.time_s, 1 / 60)
+        world.step(17)
+        _read(systems, world)
+        fastest = max(fastest, abs(states["joint_1/velocity"].get_value()))
+    assert fastest == pytest.approx(1.0472, abs=1e-4)  # reached, never exceeded
+    assert states["joint_1/position"].get_value() == pytest.approx(2.5, abs=1e-4)
