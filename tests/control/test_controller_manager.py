@@ -203,3 +203,29 @@ def test_hardware_failure_takes_down_its_controllers():
     assert "jtc" in status.failed_controllers
     assert cm.get("jtc").state is LifecycleState.INACTIVE
     assert "serial port gone" in record.last_error
+
+
+def test_fallback_controllers_take_over_from_a_failed_one():
+    cm = manager({"bad": (FAULTY, {"mode": "error", "joint": "joint_1"}),
+                  "safe": (FAULTY, {"mode": "ok", "joint": "joint_1", "after": 1000})},
+                 **{"bad.fallback_controllers": ["safe"]})
+    up(cm, "bad")
+    cm.load_controller("safe")
+    cm.configure_controller("safe")
+    for k in range(5):
+        cm.cycle(k * 0.01, 0.01)
+    assert cm.get("bad").state is LifecycleState.INACTIVE
+    assert cm.get("safe").state is LifecycleState.ACTIVE
+    assert cm.get("safe").claimed == ["joint_1/position"]
+
+
+def test_set_hardware_component_state_walks_the_lifecycle():
+    cm = manager({"jtc": (JTC, jtc_params())})
+    up(cm, "jtc")
+    rm = cm.resource_manager
+    assert rm.set_component_state("ar_gripper", LifecycleState.UNCONFIGURED) is (
+        LifecycleState.UNCONFIGURED)
+    assert "gripper_jaw1_joint/position" not in rm.available_state_interfaces()
+    assert rm.set_component_state("ar_gripper", LifecycleState.ACTIVE) is LifecycleState.ACTIVE
+    with pytest.raises(ControlError, match="components: mk1, ar_gripper"):
+        rm.set_component_state("nope", LifecycleState.ACTIVE)

@@ -471,11 +471,29 @@ class ControllerManager:
             record.controller.state = LifecycleState.INACTIVE
         failure = ControllerFailure(time_s, record.name, why)
         self.failures.append(failure)
+        self._activate_fallbacks(record.name)
         if self.on_failure is not None:
             try:
                 self.on_failure(failure)
             except Exception as exc:
                 self.logger.debug("on_failure hook raised %s", exc)
+
+    def _activate_fallbacks(self, name: str) -> None:
+        """Activate the `<name>.fallback_controllers` that are inactive and can claim."""
+        fallbacks = self.parameters.get(f"{name}.fallback_controllers", [])
+        names = [str(f) for f in fallbacks] if isinstance(fallbacks, list) else []
+        if not names:
+            return
+        checked = self._check_switch(names, [], strict=False)
+        if isinstance(checked, SwitchResult):
+            return
+        activate, _, notes = checked
+        for note in notes:
+            self.logger.error("fallback of '%s': %s", name, note)
+        if activate:
+            result = self._perform_switch(activate, [])
+            self.logger.warning("controller '%s' failed; fallback controllers %s: %s", name,
+                                activate, result.message)
 
     def _stop_users_of(self, components: list[str], time_s: float) -> list[str]:
         rm = self.resource_manager
