@@ -157,3 +157,68 @@ def test_events_for_new_changed_and_deleted(ctx: Context) -> None:
     assert parameter_from_msg(events[1].changed_parameters[0]) == Parameter("rate", 20)
     assert parameter_from_msg(events[3].new_parameters[0]) == Parameter("tmp", 1)
     assert parameter_from_msg(events[4].deleted_parameters[0]) == Parameter("tmp")
+
+
+def test_node_offers_the_six_services_with_overrides_from_its_arguments(
+    ctx: Context, tmp_path: Any
+) -> None:
+    params = tmp_path / "cm.yaml"
+    params.write_text(
+        "/**:\n  ros__parameters:\n    use_sim_time: false\n"
+        "left:\n  controller_manager:\n    ros__parameters:\n      update_rate: 100\n"
+        "      jtc:\n        type: joint_trajectory_controller/JointTrajectoryController\n"
+    )
+    node = Node(
+        ctx,
+        "cm",
+        cli_args=[
+            "--ros-args", "-r", "__node:=controller_manager", "-r", "__ns:=/left",
+            "--params-file", str(params), "-p", "controller_manager:gain:=3",
+        ],
+    )  # fmt: skip
+    assert node.get_fully_qualified_name() == "/left/controller_manager"
+    node.declare_parameter("update_rate", 50, ParameterDescriptor(read_only=True))
+    node.declare_parameter("jtc.type", "")
+    # '-p node:name' names a node in the root namespace only, as rclcpp matches it.
+    node.declare_parameter("gain", 1)
+    assert node.get_parameter("update_rate").value == 100
+    assert node.get_parameter("gain").value == 1
+
+    caller = Node(ctx, "param_caller", start_parameter_services=False)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    executor.add_node(caller)
+
+    def ask(service: str, **fields: Any) -> Any:
+        srv = ctx.store.service(SERVICE_TYPES[service])
+        client = caller.create_client(srv.name, f"/left/controller_manager/{service}")
+        future = client.call_async(ctx.store.new(srv.request, **fields))
+        executor.spin_until_future_complete(future, 5.0)
+        assert future.done(), f"no answer from {service}"
+        return future.result()
+
+    names = ask("list_parameters", prefixes=[], depth=0).result.names
+    assert set(names) == {"use_sim_time", "update_rate", "jtc.type", "gain"}
+    values = ask("get_parameters", names=["update_rate", "jtc.type"]).values
+    assert [parameter_from_fields("v", v).value for v in values] == [
+        100,
+        "joint_trajectory_controller/JointTrajectoryController",
+    ]
+    assert list(ask("get_parameter_types", names=["use_sim_time"]).types) == [1]
+    (descriptor,) = ask("describe_parameters", names=["update_rate"]).descriptors
+    assert descriptor.read_only
+    results = ask(
+        "set_parameters",
+        parameters=[
+            parameter_to_msg(ctx.store, Parameter("gain", 9)),
+            parameter_to_msg(ctx.store, Parameter("update_rate", 1)),
+        ],
+    ).results
+    assert [bool(r.successful) for r in results] == [True, False]
+    assert node.get_parameter("gain").value == 9
+    atomic = ask(
+        "set_parameters_atomically",
+        parameters=[parameter_to_msg(ctx.store, Parameter("use_sim_time", True))],
+    ).result
+    assert atomic.successful
+    executor.shutdown()
