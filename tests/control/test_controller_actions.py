@@ -156,3 +156,27 @@ def test_gripper_command_reaches_goal(system):
     assert answer.result.reached_goal and answer.result.effort == 3.0
     bad = ctx.store.new("control_msgs/msg/GripperCommand", position=0.5)
     assert not send(client, ctx.store.new(f"{GRIP}_Goal", command=bad)).accepted
+
+
+def test_parameter_changes_reach_the_controller_and_bad_ones_are_refused(system):
+    from ar4sim.graph import Parameter
+
+    ctx, cm, node = system
+    jtc = cm.manager.get("joint_trajectory_controller").controller
+    client = node.create_client("rcl_interfaces/srv/SetParameters",
+                                "/arm/joint_trajectory_controller/set_parameters")
+    assert client.wait_for_service(5.0)
+    from ar4sim.graph.parameters import parameter_to_msg
+
+    def set_one(name, value):
+        request = client.new_request(parameters=[parameter_to_msg(ctx.store,
+                                                                  Parameter(name, value))])
+        return client.call(request, timeout_s=5.0).results[0]
+
+    ok = set_one("constraints.joint_1.goal", 0.05)
+    assert ok.successful, ok.reason
+    assert jtc.params.double("constraints.joint_1.goal") == 0.05
+    bad = set_one("interpolation_method", "spline")
+    assert not bad.successful and "splines, none" in bad.reason
+    frozen = set_one("joints", ["joint_1"])
+    assert not frozen.successful and "read-only" in frozen.reason

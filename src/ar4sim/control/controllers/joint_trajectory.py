@@ -231,9 +231,6 @@ class JointTrajectoryController(ControllerInterface):
         """Return the controlled joints, in order."""
         return list(self._joints)
 
-    def _has(self, types: list[str], name: str) -> bool:
-        return name in types
-
     @property
     def _use_pid(self) -> bool:
         cmds = tuple(self._cmd_types)
@@ -538,10 +535,10 @@ class JointTrajectoryController(ControllerInterface):
             if ref_sample is not None and next_sample is not None:
                 reference = ref_sample.point
                 reference.time_from_start_s = self._traj_time_s - traj.start_time_s
-                self._cycle(time_s, period_s, traj, ref_sample.segment_start_s,
-                            ref_sample.past_end, first_sample, reference, next_sample.point,
-                            goal, holding)
                 error = self._error(reference, self._current)
+                self._cycle(time_s, period_s, traj, ref_sample.segment_start_s,
+                            ref_sample.past_end, first_sample, reference, error,
+                            next_sample.point, goal, holding)
         self._publish(time_s, reference, error)
         return ReturnType.OK
 
@@ -554,6 +551,7 @@ class JointTrajectoryController(ControllerInterface):
         past_end: bool,
         first_sample: bool,
         reference: TrajectoryPoint,
+        error: TrajectoryPoint,
         command: TrajectoryPoint,
         goal: TrajectoryGoalHandle | None,
         holding: bool,
@@ -564,7 +562,6 @@ class JointTrajectoryController(ControllerInterface):
                 and time_s - segment_start_s > self._cmd_timeout_s):
             self.logger.warning("Aborted due to command timeout")
             self._set_hold()
-        error = self._error(reference, self._current)
         path_violated = False
         outside_goal = False
         within_goal_time = True
@@ -643,7 +640,6 @@ class JointTrajectoryController(ControllerInterface):
                 h.set_value(v)
 
     def _publish(self, time_s: float, reference: TrajectoryPoint, error: TrajectoryPoint) -> None:
-        dim = len(self._joints)
         output = TrajectoryPoint()
         values = {t: [h.get_value() for h in hs] for t, hs in self._cmd.items()}
         if all(math.isfinite(v) for vs in values.values() for v in vs):
@@ -655,8 +651,7 @@ class JointTrajectoryController(ControllerInterface):
         if self._traj is not None and self._traj.sampled_already:
             feedback.time_from_start_s = time_s - self._traj.start_time_s
         sample = ControllerStateSample(
-            time_s, list(self._joints), reference, feedback,
-            error if len(error.positions) == dim else TrajectoryPoint([0.0] * dim), output,
+            time_s, list(self._joints), reference, feedback, error, output,
             self.params.double("speed_scaling.initial_scaling_factor"))
         self.state_sample = sample
         if self.on_state is not None:

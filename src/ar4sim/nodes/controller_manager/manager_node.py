@@ -167,7 +167,10 @@ class ControllerManagerNode:
         record = self.manager.load_controller(name, controller_type)
         from ar4sim.graph import Node
 
-        overrides = dict(record.controller.raw_parameters)
+        # every declared parameter shows on the node (`ros2 param list`), except empty lists,
+        # which have no parameter type
+        overrides = {k: v for k, v in record.controller.params.items() if v != []}
+        overrides.update(record.controller.raw_parameters)
         # ros2_control hands its own use_sim_time to every controller node
         overrides["use_sim_time"] = bool(self.node.get_parameter("use_sim_time").value)
         cnode = None

@@ -19,6 +19,17 @@ class ControllerNode:
         self.node = node
         self.controller = controller
         self.store = store
+        node.add_on_set_parameters_callback(self._on_set_parameters)
+
+    def _on_set_parameters(self, parameters: list[Any]) -> Any:
+        """Pass `ros2 param set` changes to the controller, which checks them first."""
+        from ar4sim.graph import SetResult
+
+        values = {p.name: p.value for p in parameters if p.name != "use_sim_time"}
+        if not values:
+            return SetResult(True)
+        why = self.controller.set_parameters(values)
+        return SetResult(why is None, why or "")
 
 
     def close(self) -> None:
