@@ -29,6 +29,7 @@ class Peer:
     def __init__(self, code: str) -> None:
         self.proc = subprocess.Popen(
             [sys.executable, "-c", textwrap.dedent(code)],
+            stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             text=True,
@@ -58,20 +59,34 @@ class Peer:
 
     def finish(self, timeout_s: float = 15.0) -> str:
         """Wait for the process to exit; return the rest of its output (fail on error)."""
+        assert self.proc.stdout is not None
+        self.close_stdin()
         try:
-            out, _ = self.proc.communicate(timeout=timeout_s)
+            self.proc.wait(timeout=timeout_s)
         except subprocess.TimeoutExpired:
             self.proc.kill()
-            out, _ = self.proc.communicate()
+            self.proc.wait()
+            out = self.proc.stdout.read()
             raise AssertionError(f"peer did not exit in {timeout_s} s; output:\n{out}") from None
+        out = self.proc.stdout.read()
         assert self.proc.returncode == 0, f"peer failed ({self.proc.returncode}):\n{out}"
         return out
 
+    def close_stdin(self) -> None:
+        """Close the process's input (scripts that read it until the end then stop)."""
+        if self.proc.stdin is not None and not self.proc.stdin.closed:
+            self.proc.stdin.close()
+
     def kill(self) -> None:
         """Stop the process if it still runs."""
-        if self.proc.poll() is None:
+        self.close_stdin()
+        try:
+            self.proc.wait(timeout=3.0)
+        except subprocess.TimeoutExpired:
             self.proc.kill()
-            self.proc.communicate()
+            self.proc.wait()
+        if self.proc.stdout is not None:
+            self.proc.stdout.close()
 
 
 @pytest.fixture

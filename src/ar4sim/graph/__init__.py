@@ -1,5 +1,14 @@
 """The node graph: Context, Node, topics, services, actions, parameters, clock, executors."""
 
+from ar4sim.graph.action import (
+    ActionClient,
+    ActionServer,
+    CancelResponse,
+    ClientGoalHandle,
+    GoalResponse,
+    GoalStatus,
+    ServerGoalHandle,
+)
 from ar4sim.graph.callback_groups import (
     CallbackGroup,
     MutuallyExclusiveCallbackGroup,
@@ -42,6 +51,13 @@ from ar4sim.graph.subscription import Subscription
 from ar4sim.graph.timer import Timer
 
 __all__ = [
+    "ActionClient",
+    "ActionServer",
+    "CancelResponse",
+    "ClientGoalHandle",
+    "GoalResponse",
+    "GoalStatus",
+    "ServerGoalHandle",
     "ActionError",
     "CallbackGroup",
     "Client",

@@ -24,6 +24,32 @@ if TYPE_CHECKING:
 ServiceCallback = Callable[[Any, Any], Any]
 
 
+class Responder:
+    """Answers one request later, from any thread (for replies that wait, like get_result)."""
+
+    def __init__(self, service: Service, query: Any, meta: attachment.Attachment | None) -> None:
+        self._service = service
+        self._query: Any = query
+        self._meta = meta
+
+    @property
+    def answered(self) -> bool:
+        """Return whether `respond` or `fail` was called."""
+        return self._query is None
+
+    def respond(self, response: Any) -> None:
+        """Send `response` (once; later calls are ignored)."""
+        query, self._query = self._query, None
+        if query is not None:
+            self._service._reply(query, response, self._meta)
+
+    def fail(self, reason: str) -> None:
+        """Answer with an error saying `reason`."""
+        query, self._query = self._query, None
+        if query is not None:
+            query.reply_err(reason)
+
+
 class Service:
     """Answers requests of one service type on one name."""
 
@@ -35,7 +61,14 @@ class Service:
         callback: ServiceCallback,
         qos: QoSProfile,
         callback_group: CallbackGroup,
+        *,
+        deferred: bool = False,
     ) -> None:
+        """Serve `srv_type` on `service_name`.
+
+        With `deferred`, `callback(request, responder)` answers through the Responder whenever
+        it is ready, instead of returning the response.
+        """
         import zenoh
 
         store = node.context.store
@@ -43,6 +76,7 @@ class Service:
         self.srv_type = srv_type
         self.service_name = service_name
         self.callback = callback
+        self.deferred = deferred
         self.callback_group = callback_group
         self.qos = qos.resolved()
         self._store = store
@@ -106,8 +140,23 @@ class Service:
         return len(self._queue)
 
     def _answer(self, query: Any, request: Any, meta: attachment.Attachment | None) -> None:
+        if self.deferred:
+            responder = Responder(self, query, meta)
+            try:
+                self.callback(request, responder)
+            except Exception as exc:
+                responder.fail(f"service {self.service_name} failed: {exc}")
+                raise
+            return
         try:
             response = self.callback(request, self._store.new(self._desc.response))
+        except Exception as exc:
+            query.reply_err(f"service {self.service_name} failed: {exc}")
+            raise
+        self._reply(query, response, meta)
+
+    def _reply(self, query: Any, response: Any, meta: attachment.Attachment | None) -> None:
+        try:
             if getattr(response, "__msgtype__", None) != self._desc.response:
                 raise TypeError(
                     f"the callback of service {self.service_name} returned "
