@@ -130,6 +130,27 @@ def test_bad_type_number_in_a_request_is_an_answer_not_a_crash(
     assert "not a ParameterType" in response.results[0].reason
 
 
+def test_a_raising_callback_gives_a_refusal_not_a_crash(
+    messages: Any, store: ParameterStore
+) -> None:
+    def broken(params: list[Parameter]) -> SetResult:
+        raise RuntimeError("controller not configured")
+
+    store.add_on_set_callback(broken)
+    handlers = ParameterHandlers(store, messages)
+    msg = parameter_to_msg(messages, Parameter("gain", 2))
+    response = call(messages, handlers, "set_parameters_atomically", parameters=[msg])
+    assert not response.result.successful
+    assert "controller not configured" in response.result.reason
+    assert store.get("gain").value == 5
+
+
+def test_callbacks_may_answer_with_the_message(messages: Any, store: ParameterStore) -> None:
+    refusal = messages.new("rcl_interfaces/msg/SetParametersResult", successful=False, reason="no")
+    store.add_on_set_callback(lambda params: refusal)
+    assert store.set([Parameter("gain", 2)]) == [SetResult(False, "no")]
+
+
 def test_events_for_new_changed_and_deleted(ctx: Context) -> None:
     node = Node(ctx, "controller_manager", namespace="left", start_parameter_services=False)
     listener = Node(ctx, "event_listener", start_parameter_services=False)

@@ -116,6 +116,8 @@ class ParameterHandlers:
             return self.store.set_atomically(batch)
         except ParameterError as exc:
             return SetResult(False, str(exc))
+        except Exception as exc:  # a node's callback must not take the service down
+            return SetResult(False, f"a parameter callback of the node raised {exc!r}")
 
     def set_parameters(self, request: Any, response: Any = None) -> Any:
         """Answer SetParameters: each parameter set on its own, one result each."""

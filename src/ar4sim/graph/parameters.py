@@ -630,7 +630,9 @@ class ParameterStore:
             if not result.successful:
                 return result
         for callback in self._on_set:
-            result = callback(batch)
+            answer = callback(batch)
+            # A callback may answer with an rcl_interfaces SetParametersResult message.
+            result = SetResult(bool(answer.successful), str(getattr(answer, "reason", "")))
             if not result.successful:
                 return result
         change = ParameterChange()
