@@ -180,3 +180,42 @@ def test_parameter_changes_reach_the_controller_and_bad_ones_are_refused(system)
     assert not bad.successful and "splines, none" in bad.reason
     frozen = set_one("joints", ["joint_1"])
     assert not frozen.successful and "read-only" in frozen.reason
+
+
+def test_shutdown_with_a_goal_running_ends_the_goal_and_returns(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text(textwrap.dedent(f"""\
+        /**/jtc:
+          ros__parameters:
+            joints: {ARM_JOINTS}
+            command_interfaces: [position]
+            state_interfaces: [position]
+        """))
+    ctx = Context()
+    cm = ControllerManagerNode(ctx, ar4_urdf(), namespace="/solo",
+                               parameters={"jtc.type": "joint_trajectory_controller/"
+                                                       "JointTrajectoryController"},
+                               cli_args=["--ros-args", "--params-file", str(path)])
+    cm.load_controller("jtc")
+    cm.manager.configure_controller("jtc")
+    assert cm.manager.switch_controllers(["jtc"], [], 2).ok
+    cm.spin_in_background()
+    cm.start_wall_clock()
+    node = Node(ctx, "solo_client")
+    client = ActionClient(node, FJT, "/solo/jtc/follow_joint_trajectory")
+    try:
+        assert client.wait_for_server(5.0)
+        handle = send(client, goal_msg(ctx.store, [0.5] * 6, t=5.0))
+        assert handle.accepted
+        time.sleep(0.2)
+        result = handle.get_result_async()
+        started = time.monotonic()
+        cm.shutdown()
+        assert time.monotonic() - started < 3.0
+        assert result.wait(5.0)
+        answer = result.result()
+        assert answer.status == GoalStatus.ABORTED
+        assert answer.result.error_string == "Current goal cancelled during deactivate transition."
+    finally:
+        node.destroy_node()
+        ctx.close()

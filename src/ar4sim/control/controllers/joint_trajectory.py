@@ -120,8 +120,9 @@ TrajectoryGoalHandle = GoalHandle[TrajectoryGoal, TrajectoryResult, TrajectoryFe
 
 @dataclass
 class _Pending:
+    """A trajectory waiting for the next cycle, with the tolerances to judge it by."""
+
     trajectory: JointTrajectory
-    goal: TrajectoryGoalHandle | None
     tolerances: SegmentTolerances | None
     holding: bool
 
@@ -313,7 +314,7 @@ class JointTrajectoryController(ControllerInterface):
                                 "disabled", timeout, goal_time)
         with self._lock:
             self._traj = None
-            self._pending = _Pending(self._hold_trajectory(), None, None, True)
+            self._pending = _Pending(self._hold_trajectory(), None, True)
             self._holding = True
         return CallbackReturn.SUCCESS
 
@@ -358,7 +359,7 @@ class JointTrajectoryController(ControllerInterface):
             return why
         ordered = self._normalise(traj)
         with self._lock:
-            self._pending = _Pending(ordered, self._goal, None, False)
+            self._pending = _Pending(ordered, None, False)
             self._holding = False
         return None
 
@@ -376,7 +377,7 @@ class JointTrajectoryController(ControllerInterface):
         ordered = self._normalise(goal.trajectory)
         with self._lock:
             old, self._goal = self._goal, handle
-            self._pending = _Pending(ordered, handle, tolerances, False)
+            self._pending = _Pending(ordered, tolerances, False)
             self._holding = False
         if old is not None and old is not handle:
             old.abort(TrajectoryResult(INVALID_GOAL,
@@ -388,7 +389,7 @@ class JointTrajectoryController(ControllerInterface):
             if handle is not self._goal:
                 return False
             self._goal = None
-            self._pending = _Pending(self._hold_trajectory(), None, None, True)
+            self._pending = _Pending(self._hold_trajectory(), None, True)
             self._holding = True
         handle.cancel(None)
         return True
@@ -495,7 +496,7 @@ class JointTrajectoryController(ControllerInterface):
 
     def _set_hold(self) -> None:
         with self._lock:
-            self._pending = _Pending(self._hold_trajectory(), None, None, True)
+            self._pending = _Pending(self._hold_trajectory(), None, True)
             self._holding = True
 
     def update(self, time_s: float, period_s: float) -> ReturnType:
@@ -590,7 +591,7 @@ class JointTrajectoryController(ControllerInterface):
                 self._end_goal(goal, "succeed", TrajectoryResult(SUCCESSFUL,
                                                                  "Goal successfully reached!"))
                 with self._lock:
-                    self._pending = _Pending(self._success_trajectory(), None, None, True)
+                    self._pending = _Pending(self._success_trajectory(), None, True)
                     self._holding = True
             elif past_end and not within_goal_time:
                 self._end_goal(goal, "abort", TrajectoryResult(

@@ -150,6 +150,14 @@ class ControllerManagerNode:
         if self._driver is not None:
             self._driver.stop()
             self._driver = None
+        # deactivating ends every goal, so no action's execute callback is left waiting
+        active = [r.name for r in self.manager.controllers() if r.state is LifecycleState.ACTIVE]
+        if active:
+            self.manager.switch_controllers([], active, strictness=2)
+        with self._lock:
+            nodes = list(self._controller_nodes.values())
+        for cnode in nodes:
+            cnode.wait_idle(1.0)
         self.executor.shutdown()
         if self._spin_thread is not None:
             self._spin_thread.join(timeout=2.0)

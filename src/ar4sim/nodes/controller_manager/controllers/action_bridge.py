@@ -9,6 +9,7 @@ A cancel request is passed to `cancel`.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -40,6 +41,8 @@ class ActionBridge:
         self._feedback = feedback
         self._result = result
         self._rate = monitor_rate_hz
+        self._running = 0
+        self._idle = threading.Condition()
         # reentrant: a new goal (preempting) must be taken while the old goal's execute waits
         self.server = ActionServer(
             node, action_type, name, self._execute, callback_group=ReentrantCallbackGroup(),
@@ -56,7 +59,22 @@ class ActionBridge:
 
         return CancelResponse.ACCEPT
 
+    def wait_idle(self, timeout_s: float) -> bool:
+        """Wait until no goal is executing; return False after `timeout_s`."""
+        with self._idle:
+            return self._idle.wait_for(lambda: self._running == 0, timeout_s)
+
     def _execute(self, goal_handle: Any) -> Any:
+        with self._idle:
+            self._running += 1
+        try:
+            return self._follow(goal_handle)
+        finally:
+            with self._idle:
+                self._running -= 1
+                self._idle.notify_all()
+
+    def _follow(self, goal_handle: Any) -> Any:
         handle = self._start(goal_handle.request)
         period_s = 1.0 / max(self._rate(), 0.1)
         cancel_sent = False

@@ -32,6 +32,11 @@ class ControllerNode:
         return SetResult(why is None, why or "")
 
 
+    def wait_idle(self, timeout_s: float) -> bool:
+        """Wait until none of this node's action goals is executing (True when none)."""
+        bridge = getattr(self, "actions", None)
+        return bridge is None or bool(bridge.wait_idle(timeout_s))
+
     def close(self) -> None:
         """Detach from the controller and destroy the node."""
         self.node.destroy_node()
