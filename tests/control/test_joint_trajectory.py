@@ -308,8 +308,7 @@ def test_deactivation_aborts_goal_and_zeroes_velocity_commands():
     assert handle.status is GoalStatus.ABORTED
     assert handle.result.error_string == "Current goal cancelled during deactivate transition."
     assert ctrl.state is LifecycleState.INACTIVE
-    vel = r.cm.resource_manager._command["joint_1/velocity"].get_value()
-    assert vel == 0.0
+    assert r.cm.resource_manager.command_value("joint_1/velocity") == 0.0
 
 
 def test_reactivation_starts_from_last_command_without_jump():

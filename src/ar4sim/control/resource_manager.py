@@ -244,6 +244,13 @@ class ResourceManager:
                                  + ", ".join(self._state))
         return LoanedStateInterface(self._state[name])
 
+    def command_value(self, name: str) -> float:
+        """Return the value last written to command interface `name` (for inspection)."""
+        if name not in self._command:
+            raise InterfaceError(f"no command interface '{name}'; available: "
+                                 + ", ".join(self._command))
+        return self._command[name].get_value()
+
     def components(self) -> list[ComponentRecord]:
         """Return the component records, in description order."""
         return list(self._records.values())
