@@ -12,7 +12,7 @@ import enum
 import math
 import threading
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -79,22 +79,19 @@ class _HookEntry:
     hook: Hook
 
 
-@dataclass
 class World:
     """One MuJoCo world built from an SDF world, with its simulated clock.
 
     `time_ns` counts whole steps of `step_size_s`, so the clock never drifts. `paused` stops
     `run`, not `step`: stepping a paused world by N is how Gazebo's step control works.
+    `real_time_factor_override` (AR4SIM_RTF) replaces the world file's factor.
     """
 
-    sdf: SdfWorld
-    real_time_factor_override: float | None = None
-    _model: mujoco.MjModel = field(init=False, repr=False)
-    _data: mujoco.MjData = field(init=False, repr=False)
-
-    def __post_init__(self) -> None:
+    def __init__(self, sdf: SdfWorld, real_time_factor_override: float | None = None) -> None:
         import mujoco
 
+        self.sdf = sdf
+        self.real_time_factor_override = real_time_factor_override
         self.lock = threading.RLock()
         # Hooks are added and removed under their own lock, never the step's: a controller
         # manager thread that holds its own lock may add a hook while the world steps.
