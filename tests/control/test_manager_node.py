@@ -195,3 +195,19 @@ def test_ros2_control_node_takes_the_description_from_its_topic(ctx):
         thread.join(5)
         publisher_node.destroy_node()
     assert not thread.is_alive()
+
+
+def test_spawner_param_file_gives_type_and_parameters(ctx, manager, tmp_path):
+    path = tmp_path / "extra.yaml"
+    path.write_text(textwrap.dedent("""\
+        /**/wrist_velocity:
+          ros__parameters:
+            type: velocity_controllers/JointGroupVelocityController
+            joints: [joint_5, joint_6]
+        """))
+    assert spawn(ctx, "wrist_velocity", "-p", str(path), "-c", "/left/controller_manager",
+                 "--controller-manager-timeout", "5") == 0
+    record = manager.manager.get("wrist_velocity")
+    assert record.state.label == "active"
+    assert record.claimed == ["joint_5/velocity", "joint_6/velocity"]
+    assert manager.node.get_parameter("wrist_velocity.params_file").value == [str(path)]
