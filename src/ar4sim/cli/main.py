@@ -23,6 +23,7 @@ VERBS: tuple[str, ...] = (
     "control",
     "interface",
     "pkg",
+    "demo",
 )
 
 

@@ -8,6 +8,10 @@ from __future__ import annotations
 from ar4sim.nodes.registry import Executable, ExecutableRegistry
 
 BUILTIN: tuple[Executable, ...] = (
+    Executable("demo_nodes", "talker", "ar4sim.nodes.demo_nodes.talker:main",
+               description="publish 'Hello World: N' on chatter"),
+    Executable("demo_nodes", "listener", "ar4sim.nodes.demo_nodes.listener:main",
+               description="log what is heard on chatter"),
     Executable("ar4sim_testing", "idle", "ar4sim.launch.testing.idle:main",
                named_args=("label",), description="wait for shutdown (launch tests, bench)"),
     Executable("ar4sim_testing", "echo", "ar4sim.launch.testing.echo:main",
