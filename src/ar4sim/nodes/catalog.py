@@ -34,6 +34,8 @@ BUILTIN: tuple[Executable, ...] = (
     Executable("robot_state_publisher", "robot_state_publisher",
                "ar4sim.nodes.robot_state_publisher.node:main",
                description="tf of a URDF robot from its joint states"),
+    Executable("rviz2", "rviz2", "ar4sim.nodes.rviz2.main:main",
+               description="the web viewer of every robot on the graph (prints its address)"),
 )
 
 

@@ -1,0 +1,67 @@
+"""`rviz2`: serve the web viewer of the graph and print its address.
+
+Arguments (before `--ros-args`): `-d/--display-config FILE` is accepted for RViz launch files
+and not read (the page shows every robot of the graph without one); `--host ADDRESS` (default
+127.0.0.1; `0.0.0.0` opens the page to other machines), `--port N` (default 8080, or the next
+free one), `--rate HZ` (updates per second, default 60).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ar4sim.nodes.registry import RunContext
+
+_LOG = logging.getLogger("rviz2")
+HOST_ENV = "AR4SIM_VIEWER_HOST"
+PORT_ENV = "AR4SIM_VIEWER_PORT"
+
+
+class Rviz2ArgsError(Exception):
+    """Arguments the viewer does not take."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise Rviz2ArgsError(f"rviz2: {message}; usage: {self.format_usage().strip()}")
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    """Return the viewer's options in `argv` (the part before `--ros-args`)."""
+    own = argv[: argv.index("--ros-args")] if "--ros-args" in argv else list(argv)
+    parser = _Parser(prog="rviz2", add_help=False)
+    parser.add_argument("-d", "--display-config", default="")
+    parser.add_argument("--host", default=os.environ.get(HOST_ENV, "127.0.0.1"))
+    parser.add_argument("--port", type=int, default=int(os.environ.get(PORT_ENV, "8080")))
+    parser.add_argument("--rate", type=float, default=60.0)
+    return parser.parse_args(own)
+
+
+def main(run: RunContext) -> int:
+    """Serve the page until shutdown; return the exit code."""
+    from ar4sim.viewer.app import Viewer, ViewerOptions
+    from ar4sim.viewer.errors import ViewerError
+
+    try:
+        args = parse_args(run.argv)
+        viewer = Viewer(run.graph, ViewerOptions(host=args.host, port=args.port,
+                                                 rate_hz=args.rate), cli_args=run.argv)
+    except (Rviz2ArgsError, ViewerError, ValueError) as exc:
+        _LOG.error(str(exc))
+        return 2
+    if args.display_config:
+        viewer.logger.info(f"display config '{args.display_config}' is not read: the page shows "
+                           "every robot of the graph")
+    print(f"rviz2: the viewer is at {viewer.url}", flush=True)
+    ready = getattr(run, "ready", None)
+    if ready is not None:
+        ready.set()
+    try:
+        run.shutdown.wait()
+    finally:
+        viewer.close()
+    return 0
