@@ -211,3 +211,14 @@ def test_spawner_param_file_gives_type_and_parameters(ctx, manager, tmp_path):
     assert record.state.label == "active"
     assert record.claimed == ["joint_5/velocity", "joint_6/velocity"]
     assert manager.node.get_parameter("wrist_velocity.params_file").value == [str(path)]
+
+
+def test_cli_sets_a_hardware_component_state(ctx, manager, capsys):
+    cm = ["-c", "/left/controller_manager"]
+    assert cli_main(["control", "set_hardware_component_state", "ar_gripper", "inactive",
+                     *cm]) == 0
+    assert "Successfully set ar_gripper to state inactive" in capsys.readouterr().out
+    rm = manager.manager.resource_manager
+    assert "gripper_jaw1_joint/position" not in rm.available_command_interfaces()
+    assert cli_main(["control", "set_hardware_component_state", "nope", "active", *cm]) == 1
+    assert "Error setting nope to active" in capsys.readouterr().err

@@ -60,6 +60,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                    help="seconds the switch may take (default: %(default)s)")
     p = add("unload_controller", "unload a controller", _unload_controller)
     p.add_argument("controller_name")
+    p = add("set_hardware_component_state", "move a hardware component through its lifecycle",
+            _set_hardware_component_state)
+    p.add_argument("hardware_component_name")
+    p.add_argument("state", choices=["unconfigured", "inactive", "active", "finalized"])
 
 
 def _call(ctx: Context, args: argparse.Namespace, service: str, **fields: Any) -> Any:
@@ -231,4 +235,17 @@ def _unload_controller(args: argparse.Namespace) -> int:
         raise CommandFailedError(f"Error unloading controller {args.controller_name}, check "
                                  "the controller manager logs")
     print_line(f"Successfully unloaded controller {args.controller_name}")
+    return EXIT_OK
+
+
+def _set_hardware_component_state(args: argparse.Namespace) -> int:
+    store = _graph.message_store()
+    target = store.new("lifecycle_msgs/msg/State", label=args.state)
+    response = _with_graph(args, "set_hardware_component_state",
+                           name=args.hardware_component_name, target_state=target)
+    if not response.ok:
+        raise CommandFailedError(
+            f"Error setting {args.hardware_component_name} to {args.state}: it is "
+            f"{response.state.label or 'unknown'} (check the controller manager logs)")
+    print_line(f"Successfully set {args.hardware_component_name} to state {args.state}")
     return EXIT_OK
