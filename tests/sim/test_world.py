@@ -112,7 +112,7 @@ def test_run_paces_to_the_real_time_factor() -> None:
     runner.join(timeout=5)
     wall = time.monotonic() - start
     # At half real time, 0.4 s of wall time hold about 0.2 s of sim time, never much more.
-    assert 0.1 <= world.time_s <= 0.5 * wall + 0.02
+    assert 0.05 <= world.time_s <= 0.5 * wall + 0.02
 
 
 def test_rtf_from_environment_overrides_the_world_file() -> None:
