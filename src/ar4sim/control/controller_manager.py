@@ -367,11 +367,17 @@ class ControllerManager:
         return keep_a, keep_d, notes
 
     def _perform_switch(self, activate: list[str], deactivate: list[str]) -> SwitchResult:
+        # a queued (activate_asap) request is checked again: it may be stale by now
         for name in deactivate:
-            self._deactivate(self._controllers[name])
+            record = self._controllers.get(name)
+            if record is not None and record.state is LifecycleState.ACTIVE:
+                self._deactivate(record)
         failed: list[str] = []
         for name in activate:
-            record = self._controllers[name]
+            record = self._controllers.get(name)
+            if record is None:
+                failed.append(f"controller '{name}' was unloaded before the switch")
+                continue
             if record.state is LifecycleState.ACTIVE:
                 continue
             why = self._activate(record)
