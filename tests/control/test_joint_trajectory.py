@@ -1,6 +1,8 @@
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ar4sim.control.controllers.joint_trajectory import (
     GOAL_TOLERANCE_VIOLATED,
@@ -369,3 +371,20 @@ def test_bad_configuration_fails_before_anything_moves(params, needle):
 
     with pytest.raises(ControlError, match=needle):
         Rig({"jtc": (JTC, jtc_params(**params))})
+
+
+_finite = st.floats(-3.0, 3.0, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(p0=_finite, v0=_finite, a0=_finite, p1=_finite, v1=_finite, a1=_finite,
+       duration=st.floats(0.05, 5.0))
+def test_quintic_segment_meets_both_boundaries(p0, v0, a0, p1, v1, a1, duration):
+    a = point([p0], 0.0, [v0], [a0])
+    b = point([p1], duration, [v1], [a1])
+    start = interpolate(a, 1.0, b, 1.0 + duration, 1.0)
+    end = interpolate(a, 1.0, b, 1.0 + duration, 1.0 + duration - 1e-12)
+    assert (start.positions[0], start.velocities[0], start.accelerations[0]) == pytest.approx(
+        (p0, v0, a0), abs=1e-9)
+    assert (end.positions[0], end.velocities[0]) == pytest.approx((p1, v1), abs=1e-6)
+    assert end.accelerations[0] == pytest.approx(a1, abs=1e-4)
