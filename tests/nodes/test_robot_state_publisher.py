@@ -150,3 +150,20 @@ def test_a_bad_new_description_is_refused(context: Context, urdf: str, tmp_path:
         assert rsp.node.get_parameter("robot_description").value == urdf
     finally:
         rsp.node.destroy_node()
+
+
+def test_urdf_file_argument_stands_in_for_an_empty_description(
+    context: Context, urdf: str, tmp_path: Path
+) -> None:
+    path = tmp_path / "ar4.urdf"
+    path.write_text(urdf)
+    rsp = rsp_node.RobotStatePublisher(context, [str(path)])
+    try:
+        assert rsp.node.get_parameter("robot_description").value == urdf
+        assert rsp.transforms.model.name == "mk2"
+    finally:
+        rsp.node.destroy_node()
+    with pytest.raises(rsp_node.RobotStatePublisherError, match="cannot be read"):
+        rsp_node.RobotStatePublisher(context, [str(tmp_path / "absent.urdf")])
+    with pytest.raises(rsp_node.RobotStatePublisherError, match="robot_description is empty"):
+        rsp_node.RobotStatePublisher(context, [])

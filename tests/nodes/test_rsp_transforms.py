@@ -101,5 +101,8 @@ def test_rate_limit_follows_stamps_not_wall_time() -> None:
     published = sum(limit.accept(names, (200 + 10 * k) * ms) for k in range(100))
     assert published == 20
     assert PublishRateLimit(20.0, ignore_timestamp=True).accept(names, 0)
-    limit.clear()
+    # The world was reset: stamps start again near zero and publish again.
     assert limit.accept(names, 60 * ms)
+    assert not limit.accept(names, 70 * ms)
+    limit.clear()
+    assert limit.accept(names, 70 * ms)

@@ -6,7 +6,8 @@ default 20; a rate limit by joint-state stamps), `ignore_timestamp` (false), `fr
 accepted joint state (one transform per moving joint present, stamped with the joint state's
 stamp), `/tf_static` once per description (transient local, every fixed joint in one message)
 and `robot_description` (transient local). A new `robot_description` is parsed, then
-republished with its static transforms; one that does not parse is refused.
+republished with its static transforms; one that does not parse is refused. As upstream still
+allows, a URDF file named as the first argument stands in for an empty robot_description.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ class RobotStatePublisher:
     """robot_state_publisher on the graph."""
 
     def __init__(self, context: Context, cli_args: list[str] | None = None) -> None:
-        from ar4sim.graph import Node
+        from ar4sim.graph import Node, Parameter
         from ar4sim.graph.qos import qos_profile_latched, qos_profile_sensor_data
         from ar4sim.msgs import default_store
 
@@ -42,21 +43,25 @@ class RobotStatePublisher:
         node = Node(context, NODE_NAME, cli_args=cli_args)
         self.node = node
         self.logger = node.get_logger()
-        description = node.declare_parameter("robot_description", "").value
-        frequency = node.declare_parameter("publish_frequency", 20.0).value
-        ignore = node.declare_parameter("ignore_timestamp", False).value
-        prefix = node.declare_parameter("frame_prefix", "").value
-        if not isinstance(frequency, (int, float)) or not 0.0 <= float(frequency) <= 1000.0:
-            raise RobotStatePublisherError(
-                f"publish_frequency must be within [0, 1000] Hz, got {frequency!r}"
-            )
-        if not description:
-            raise RobotStatePublisherError(
-                "robot_description is empty; give the URDF text as parameter robot_description"
-            )
-        self.frame_prefix = str(prefix)
-        self.limit = PublishRateLimit(float(frequency), bool(ignore))
-        self.transforms = self._parse(str(description))
+        try:
+            description = node.declare_parameter("robot_description", "").value
+            frequency = node.declare_parameter("publish_frequency", 20.0).value
+            ignore = node.declare_parameter("ignore_timestamp", False).value
+            prefix = node.declare_parameter("frame_prefix", "").value
+            if not isinstance(frequency, (int, float)) or not 0.0 <= float(frequency) <= 1000.0:
+                raise RobotStatePublisherError(
+                    f"publish_frequency must be within [0, 1000] Hz, got {frequency!r}"
+                )
+            if not description:
+                description = _description_from_file_argument(cli_args or [])
+                node.set_parameters([Parameter("robot_description", description)])
+            self.frame_prefix = str(prefix)
+            self.limit = PublishRateLimit(float(frequency), bool(ignore))
+            self.transforms = self._parse(str(description))
+        except Exception:
+            # A node that cannot start leaves nothing on the graph.
+            node.destroy_node()
+            raise
         self.tf_pub = node.create_publisher("tf2_msgs/msg/TFMessage", "/tf", 100)
         self.static_pub = node.create_publisher(
             "tf2_msgs/msg/TFMessage", "/tf_static", qos_profile_latched
@@ -134,6 +139,23 @@ class RobotStatePublisher:
             self.description = text
             self._publish_description()
         return SetResult(True)
+
+
+def _description_from_file_argument(argv: list[str]) -> str:
+    """Return the URDF of the file named by the first argument (the deprecated way to give it)."""
+    own = argv[: argv.index("--ros-args")] if "--ros-args" in argv else list(argv)
+    if not own:
+        raise RobotStatePublisherError(
+            "robot_description is empty; give the URDF text as parameter robot_description"
+        )
+    try:
+        with open(own[0], encoding="utf-8") as file:
+            return file.read()
+    except OSError as exc:
+        raise RobotStatePublisherError(
+            f"robot_description is empty and the URDF file '{own[0]}' cannot be read: "
+            f"{exc.strerror}"
+        ) from exc
 
 
 def main(run: RunContext) -> int:

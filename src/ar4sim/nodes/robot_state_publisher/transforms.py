@@ -93,7 +93,8 @@ class PublishRateLimit:
 
     A message is published when its stamp is at least floor(1000 / publish_frequency) ms after
     the oldest last-publish stamp among its joints (0 for joints never seen), or always with
-    `ignore_timestamp`. Zero stamps therefore never publish unless `ignore_timestamp` is set.
+    `ignore_timestamp`. Zero stamps therefore never publish unless `ignore_timestamp` is set. A
+    stamp older than one already published means time jumped back: the history starts over.
     """
 
     def __init__(self, publish_frequency_hz: float, ignore_timestamp: bool = False) -> None:
@@ -106,6 +107,10 @@ class PublishRateLimit:
 
     def accept(self, names: list[str], stamp_ns: int) -> bool:
         """Return whether a message with these joints and stamp is published (and record it)."""
+        last = self._last
+        if any(stamp_ns < last.get(n, 0) for n in names):
+            # Stamps went backwards: the clock jumped back (a world reset, a bag replay).
+            last.clear()
         oldest = min((self._last.get(n, 0) for n in names), default=0)
         if not self.ignore_timestamp and stamp_ns < oldest + self.interval_ns:
             return False
