@@ -70,6 +70,7 @@ class Receiver:
         node.create_subscription(JOINT_STATE, topic, self.on_msg, QUEUE)
 
     def on_msg(self, msg: Any) -> None:
+        """Record the arrival of `msg`."""
         now = time.monotonic_ns()
         self.latencies.append(now - sent_ns(msg))
         if self.count == 0:
