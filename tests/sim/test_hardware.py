@@ -184,3 +184,40 @@ def test_a_joint_missing_from_the_world_fails_configure_with_its_name() -> None:
     assert component.on_configure() is CallbackReturn.ERROR
     assert "joint 'joint_1'" in component.last_error and "other::joint_1" in component.last_error
     assert GAZEBO_SIM_SYSTEM == "gz_ros2_control/GazeboSimSystem"
+
+
+EFFORT_URDF = ARM_URDF.replace(
+    """<ros2_control name="gripper" type="system">""",
+    """<ros2_control name="pusher" type="system">
+  <hardware><plugin>gz_ros2_control/GazeboSimSystem</plugin></hardware>
+  <joint name="joint_1"><command_interface name="effort"/>
+    <state_interface name="position"/><state_interface name="effort"/></joint>
+</ros2_control>
+<ros2_control name="gripper" type="system">""")
+
+
+def test_effort_command_is_a_generalised_force() -> None:
+    world = _world()
+    info = parse_control_resources(EFFORT_URDF)[1]
+    assert info.name == "pusher"
+    system = MujocoSystem(world, parse_joint_limits(EFFORT_URDF), "arm::")
+    assert system.on_init(info) is CallbackReturn.SUCCESS
+    assert system.on_configure() is CallbackReturn.SUCCESS
+    assert system.on_activate() is CallbackReturn.SUCCESS
+    states, commands = _handles(system)
+    commands["joint_1/effort"].set_value(0.01)
+    _cycle(world, [system], 100)
+    # A constant torque turns the free joint ever faster; the effort state reports it.
+    assert states["joint_1/position"].get_value() > 0.0
+    assert states["joint_1/effort"].get_value() == pytest.approx(0.01)
+
+
+def test_an_interface_the_simulation_lacks_is_refused() -> None:
+    world = _world()
+    info = parse_control_resources(
+        ARM_URDF.replace('<command_interface name="velocity"/>',
+                         '<command_interface name="acceleration"/>', 1))[0]
+    system = MujocoSystem(world, parse_joint_limits(ARM_URDF), "arm::")
+    assert system.on_init(info) is CallbackReturn.ERROR
+    assert "command interface 'acceleration' is not simulated" in system.last_error
+    assert "valid: position, velocity, effort" in system.last_error

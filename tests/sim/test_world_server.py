@@ -184,3 +184,18 @@ def test_reset_puts_spawned_arms_back_and_restarts_their_loops(
     assert world.time_ns == 0 and world.data.qpos[1] == 0.0
     world.step(1)
     assert robot.loop.cycles == 1
+
+
+def test_run_to_sim_time_runs_then_pauses(context: Context, server: WorldServer) -> None:
+    probe = Node(context, "probe")
+    client = probe.create_client("ros_gz_interfaces/srv/ControlWorld", control_service("default"))
+    assert client.wait_for_service(5.0)
+    request = context.store.new("ros_gz_interfaces/srv/ControlWorld_Request")
+    request.world_control.run_to_sim_time.nanosec = 300_000_000
+    assert client.call(request, timeout_s=5.0).success
+    world = server.world
+    deadline = time.monotonic() + 5
+    while not (world.paused and world.time_ns >= 300_000_000) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert world.paused
+    assert world.time_ns == 300_000_000
