@@ -26,14 +26,14 @@ def ctx() -> Iterator[Context]:
 class Peer:
     """A Python process running a script against the same domain and router."""
 
-    def __init__(self, code: str) -> None:
+    def __init__(self, code: str, env: dict[str, str] | None = None) -> None:
         self.proc = subprocess.Popen(
             [sys.executable, "-c", textwrap.dedent(code)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             text=True,
-            env=dict(os.environ),
+            env={**os.environ, **(env or {})},
             cwd=REPO,
         )
 
@@ -94,8 +94,8 @@ def peer() -> Iterator[type[Peer]]:
     started: list[Peer] = []
 
     class Tracked(Peer):
-        def __init__(self, code: str) -> None:
-            super().__init__(code)
+        def __init__(self, code: str, env: dict[str, str] | None = None) -> None:
+            super().__init__(code, env)
             started.append(self)
 
     yield Tracked

@@ -25,16 +25,16 @@ class ClockType(IntEnum):
 
 @functools.lru_cache(maxsize=1)
 def _time_msg_class() -> Any:
-    from rosbags.typesys import Stores, get_typestore
+    from ar4sim.msgs import default_store
 
-    return get_typestore(Stores.ROS2_JAZZY).types["builtin_interfaces/msg/Time"]
+    return default_store().message("builtin_interfaces/msg/Time")
 
 
 @functools.lru_cache(maxsize=1)
 def _duration_msg_class() -> Any:
-    from rosbags.typesys import Stores, get_typestore
+    from ar4sim.msgs import default_store
 
-    return get_typestore(Stores.ROS2_JAZZY).types["builtin_interfaces/msg/Duration"]
+    return default_store().message("builtin_interfaces/msg/Duration")
 
 
 @dataclass(frozen=True, order=True)
