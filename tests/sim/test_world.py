@@ -205,3 +205,16 @@ def test_control_loop_runs_at_its_rate_in_sim_time() -> None:
     assert loop.cycles == 1 and calls[-1] == (0.0, 0.0)
     with pytest.raises(SimError, match="update_rate must be > 0 Hz"):
         ControlLoop(lambda t, p: None, 0.0)
+
+
+def test_removing_a_model_keeps_the_others_moving() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    world.spawn_sdf("ball2", BALL, Pose((1.0, 0.0, 5.0)))
+    world.step(200)
+    kept = world.data.qpos[7:].copy()
+    world.remove_model("ball")
+    assert [m.name for m in world.models] == ["ball2"]
+    np.testing.assert_array_equal(world.data.qpos, kept)
+    assert world.step(10).ok
+    with pytest.raises(SimError, match="no model 'ball'"):
+        world.remove_model("ball")

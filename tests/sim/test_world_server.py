@@ -199,3 +199,23 @@ def test_run_to_sim_time_runs_then_pauses(context: Context, server: WorldServer)
         time.sleep(0.02)
     assert world.paused
     assert world.time_ns == 300_000_000
+
+
+def test_remove_takes_an_arm_and_its_manager_out(context: Context, server: WorldServer) -> None:
+    world = server.world
+    server.spawn(text=_ar4("/left"), name="/left_arm")
+    server.spawn(text=_ar4("/right"), name="/right_arm", pose=None)
+    world.data.qpos[8 + 1] = 0.25  # the right arm's joint_2
+    probe = Node(context, "probe")
+    client = probe.create_client("ros_gz_interfaces/srv/DeleteEntity", "/world/default/remove")
+    assert client.wait_for_service(5.0)
+    request = context.store.new("ros_gz_interfaces/srv/DeleteEntity_Request")
+    request.entity.name = "/left_arm"
+    assert client.call(request, timeout_s=5.0).success
+    assert [m.name for m in world.models] == ["/right_arm"]
+    assert [r.node_name for r in server.robots] == ["/right/controller_manager"]
+    assert world.data.qpos[1] == 0.25
+    request.entity.name = "/nobody"
+    assert not client.call(request, timeout_s=5.0).success
+    world.step(100)
+    assert server.robots[0].loop.cycles == 6

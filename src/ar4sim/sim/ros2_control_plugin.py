@@ -54,6 +54,7 @@ class RobotControl:
     manager: ControllerManager
     loop: ControlLoop
     hook: HookHandle
+    reset_hook: HookHandle
     owner: Any = None
     """What `make_manager` returned (None when the manager is bare)."""
 
@@ -129,5 +130,14 @@ def attach_controller_manager(
         raise SpawnError(f"controller manager of '{model.name}': {exc}") from exc
     loop = ControlLoop(manager.cycle, manager.update_rate, f"{config.namespace}/controller_manager")
     hook = world.add_hook(HookStage.BEFORE_STEP, loop, loop.name)
-    world.add_hook(HookStage.RESET, loop.reset, f"{loop.name} reset")
-    return RobotControl(model, config, manager, loop, hook, owner)
+    reset_hook = world.add_hook(HookStage.RESET, loop.reset, f"{loop.name} reset")
+    return RobotControl(model, config, manager, loop, hook, reset_hook, owner)
+
+
+def detach_controller_manager(world: World, robot: RobotControl) -> None:
+    """Stop driving the robot's manager and shut its owner down (when it has one)."""
+    world.remove_hook(robot.hook)
+    world.remove_hook(robot.reset_hook)
+    shutdown = getattr(robot.owner, "shutdown", None)
+    if shutdown is not None:
+        shutdown()

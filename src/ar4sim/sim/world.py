@@ -335,6 +335,39 @@ class World:
             mujoco.mj_forward(self._model, self._data)
             return info
 
+    def remove_model(self, name: str) -> ModelInfo:
+        """Take model `name` out of the world, keeping the state of everything else."""
+        with self.lock:
+            info = self.find_model(name)
+            spec = self.sdf.spec
+            bodies = set(info.bodies)
+            prefix = info.joint_prefix
+            # What names the model's parts goes first, so the spec never refers to a gap.
+            for exclude in list(spec.excludes):
+                if exclude.bodyname1 in bodies or exclude.bodyname2 in bodies:
+                    spec.delete(exclude)
+            for equality in list(spec.equalities):
+                names = (equality.name1, equality.name)
+                if prefix and any(n.startswith(prefix) for n in names):
+                    spec.delete(equality)
+            for actuator in list(spec.actuators):
+                if prefix and actuator.target.startswith(prefix):
+                    spec.delete(actuator)
+            for body in list(spec.worldbody.bodies):
+                if body.name in bodies:
+                    spec.delete(body)
+            try:
+                model, data = spec.recompile(self._model, self._data)
+            except ValueError as exc:
+                raise SpawnError(f"cannot remove '{name}': {exc}") from exc
+            self._model, self._data = model, data
+            self._generation += 1
+            self._models = [m for m in self._models if m.name != name]
+            import mujoco
+
+            mujoco.mj_forward(self._model, self._data)
+            return info
+
     def spawn_sdf(self, name: str, text: str, pose: Pose, source: str = "<string>") -> ModelInfo:
         """Add the `<model>` of SDF text as `name` at `pose`."""
         return self.add_to_spec(

@@ -12,6 +12,8 @@ It owns a World and the thread that steps it, and offers (for world `<name>`):
   or `reset.time_only` resets; `run_to_sim_time` runs until that time, then pauses;
 - `/world/<name>/create` (ros_gz_interfaces/srv/SpawnEntity): adds the URDF or SDF in `sdf`
   (or the file `sdf_filename`) as `name` at `pose`;
+- `/world/<name>/remove` (ros_gz_interfaces/srv/DeleteEntity): takes the model `entity.name`
+  out (with its controller manager);
 - parameter `real_time_factor` (double, ≥ 0; 0 = as fast as possible), dynamic.
 
 A spawned robot whose URDF carries the gz_ros2_control plugin gets a controller manager in the
@@ -33,6 +35,7 @@ from ar4sim.sim.ros2_control_plugin import (
     MakeManager,
     RobotControl,
     attach_controller_manager,
+    detach_controller_manager,
     find_plugin,
 )
 from ar4sim.sim.sdf import ModelInfo
@@ -59,6 +62,11 @@ def control_service(world_name: str) -> str:
 def create_service(world_name: str) -> str:
     """Return the name of a world's spawn service."""
     return f"/world/{world_name}/create"
+
+
+def remove_service(world_name: str) -> str:
+    """Return the name of a world's service that takes models out."""
+    return f"/world/{world_name}/remove"
 
 
 def pose_topic(world_name: str) -> str:
@@ -103,6 +111,9 @@ class WorldServer:
         self.node.create_service(
             "ros_gz_interfaces/srv/SpawnEntity", create_service(name), self._on_create
         )
+        self.node.create_service(
+            "ros_gz_interfaces/srv/DeleteEntity", remove_service(name), self._on_remove
+        )
         self.node.declare_parameter("real_time_factor", float(world.real_time_factor))
         self.node.add_on_set_parameters_callback(self._on_parameters)
         world.add_hook(HookStage.AFTER_STEP, self._after_step, "world server publishers")
@@ -137,6 +148,7 @@ class WorldServer:
             self._idle_thread.join(timeout=5.0)
         for robot in self.robots:
             self.world.remove_hook(robot.hook)
+            self.world.remove_hook(robot.reset_hook)
         destroy = getattr(self.node, "destroy_node", None)
         if destroy is not None:
             destroy()
@@ -273,6 +285,24 @@ class WorldServer:
             )
         self.logger.info(f"spawned '{info.name}' at {tuple(round(v, 4) for v in where.position)}")
         return info
+
+    def _on_remove(self, request: Any, response: Any) -> Any:
+        entity = request.entity
+        try:
+            self.remove(str(entity.name))
+            response.success = True
+        except SimError as exc:
+            self.logger.error(f"cannot remove '{entity.name}': {exc}")
+            response.success = False
+        return response
+
+    def remove(self, name: str) -> None:
+        """Take model `name` out of the world, its controller manager with it."""
+        for robot in [r for r in self.robots if r.model.name == name]:
+            detach_controller_manager(self.world, robot)
+            self.robots.remove(robot)
+        self.world.remove_model(name)
+        self.logger.info(f"removed '{name}'")
 
     def _free_name(self, name: str) -> str:
         taken = {m.name for m in self.world.models}

@@ -114,13 +114,9 @@ def main(run: RunContext) -> int:
         _LOG.error(str(exc))
         return 2 if isinstance(exc, GzArgsError) else 1
     _LOG.setLevel(_VERBOSITY[options.verbosity])
-    managers: list[Any] = []
-
     def make_manager(urdf: str, config: PluginConfig, parameters: dict[str, object],
                      hardware: dict[str, HardwareFactory]) -> Any:
-        served = _manager_node(run, urdf, config, parameters, hardware)
-        managers.append(served)
-        return served
+        return _manager_node(run, urdf, config, parameters, hardware)
 
     server = WorldServer(run.graph, world, cli_args=run.argv, make_manager=make_manager)
     executor = MultiThreadedExecutor()
@@ -135,8 +131,8 @@ def main(run: RunContext) -> int:
                 break
     finally:
         server.close()
-        for served in managers:
-            served.shutdown()
+        for robot in server.robots:
+            robot.owner.shutdown()
         executor.shutdown()
     return 0
 
