@@ -210,7 +210,7 @@ class MultiThreadedExecutor(Executor):
         while not self._shutdown.is_set() and not stop.is_set():
             Executor.spin_once(self, _IDLE_WAIT_S)
 
-    def _run_workers(self, until: Callable[[], bool], timeout_s: float | None) -> None:
+    def _run_workers(self, done: threading.Event, timeout_s: float | None) -> None:
         stop = threading.Event()
         threads = [
             threading.Thread(target=self._worker, args=(stop,), daemon=True, name=f"executor-{i}")
@@ -220,10 +220,11 @@ class MultiThreadedExecutor(Executor):
             thread.start()
         deadline = None if timeout_s is None else time.monotonic() + timeout_s
         try:
-            while not until() and not self._shutdown.is_set():
-                if deadline is not None and time.monotonic() >= deadline:
+            while not done.is_set() and not self._shutdown.is_set():
+                remaining = _IDLE_WAIT_S if deadline is None else deadline - time.monotonic()
+                if remaining <= 0:
                     break
-                time.sleep(0.005)
+                done.wait(min(remaining, _IDLE_WAIT_S))
         finally:
             stop.set()
             for _ in threads:
@@ -233,11 +234,13 @@ class MultiThreadedExecutor(Executor):
 
     def spin(self) -> None:
         """Run callbacks in the worker threads until `shutdown`."""
-        self._run_workers(lambda: False, None)
+        self._run_workers(self._shutdown, None)
 
     def spin_until_future_complete(
         self, future: Future[Any], timeout_s: float | None = None
     ) -> bool:
         """Run callbacks in the worker threads until `future` is done or `timeout_s` passed."""
-        self._run_workers(future.done, timeout_s)
+        done = threading.Event()
+        future.add_done_callback(lambda _f: done.set())
+        self._run_workers(done, timeout_s)
         return future.done()

@@ -372,6 +372,32 @@ class Node:
         with self._lock:
             return list(self._timers)
 
+    # -- the graph as this node sees it (rclpy's Node methods) ---------------------------------
+
+    def get_node_names(self) -> list[str]:
+        """Return the names of the nodes in the graph."""
+        return [name for name, _ in self.context.graph.node_names_and_namespaces()]
+
+    def get_node_names_and_namespaces(self) -> list[tuple[str, str]]:
+        """Return (name, namespace) of the nodes in the graph."""
+        return self.context.graph.node_names_and_namespaces()
+
+    def get_topic_names_and_types(self) -> list[tuple[str, list[str]]]:
+        """Return (topic, types) of every topic in the graph."""
+        return self.context.graph.topic_names_and_types()
+
+    def get_service_names_and_types(self) -> list[tuple[str, list[str]]]:
+        """Return (service, types) of every service in the graph."""
+        return self.context.graph.service_names_and_types()
+
+    def count_publishers(self, topic_name: str) -> int:
+        """Return how many publishers `topic_name` (resolved for this node) has."""
+        return len(self.context.graph.publishers(self.resolve_topic_name(topic_name)))
+
+    def count_subscribers(self, topic_name: str) -> int:
+        """Return how many subscriptions `topic_name` (resolved for this node) has."""
+        return len(self.context.graph.subscriptions(self.resolve_topic_name(topic_name)))
+
     # -- sim time ------------------------------------------------------------------------------
 
     def _on_clock(self, msg: Any) -> None:
