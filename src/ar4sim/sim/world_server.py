@@ -116,7 +116,9 @@ class WorldServer:
         )
         self.node.declare_parameter("real_time_factor", float(world.real_time_factor))
         self.node.add_on_set_parameters_callback(self._on_parameters)
-        world.add_hook(HookStage.AFTER_STEP, self._after_step, "world server publishers")
+        self._publish_hook = world.add_hook(
+            HookStage.AFTER_STEP, self._after_step, "world server publishers"
+        )
         for warning in world.sdf.warnings:
             self.logger.warning(warning)
 
@@ -146,6 +148,7 @@ class WorldServer:
         if self._thread is not None:
             self._thread.join(timeout=5.0)
             self._idle_thread.join(timeout=5.0)
+        self.world.remove_hook(self._publish_hook)
         for robot in self.robots:
             self.world.remove_hook(robot.hook)
             self.world.remove_hook(robot.reset_hook)

@@ -167,7 +167,7 @@ def main(run: RunContext) -> int:
     except (RobotStatePublisherError, GraphError) as exc:
         import logging
 
-        logging.getLogger("robot_state_publisher").error(str(exc))
+        logging.getLogger("ar4sim.robot_state_publisher").error(str(exc))
         return 1
     executor = SingleThreadedExecutor()
     executor.add_node(rsp.node)

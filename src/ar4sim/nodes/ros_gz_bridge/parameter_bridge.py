@@ -25,7 +25,7 @@ NAMED_ARGS = ("arguments",)
 DIRECTIONS = {"@": "both ways", "[": "Gazebo to ROS", "]": "ROS to Gazebo"}
 # (ROS type, Gazebo type without its package prefix) pairs the world serves, by topic kind.
 SERVED = {("rosgraph_msgs/msg/Clock", "Clock"): "/clock"}
-_LOG = logging.getLogger("ros_gz_bridge")
+_LOG = logging.getLogger("ar4sim.ros_gz_bridge")
 
 
 class BridgeSpecError(Exception):

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 NODE_NAME = "ros_gz_sim"
 NAMED_ARGS = ("name", "topic", "string", "file", "x", "y", "z", "R", "P", "Y", "world",
               "allow_renaming")
-_LOG = logging.getLogger("ros_gz_sim.create")
+_LOG = logging.getLogger("ar4sim.ros_gz_sim")
 # How often waiting for the topic or the world says so (s).
 _NAG_PERIOD_S = 10.0
 

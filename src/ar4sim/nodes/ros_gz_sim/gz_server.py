@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from ar4sim.nodes.registry import RunContext
     from ar4sim.sim.ros2_control_plugin import PluginConfig
 
-_LOG = logging.getLogger("gz_server")
+_LOG = logging.getLogger("ar4sim.gz_server")
 # Gazebo's own empty world, for a server started without a world file.
 EMPTY_WORLD = """<?xml version="1.0"?>
 <sdf version="1.6"><world name="empty">
