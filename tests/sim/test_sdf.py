@@ -269,3 +269,17 @@ def test_missing_world_file_is_a_clear_error(tmp_path: Path) -> None:
 def test_unknown_world_element_is_a_warning_with_line() -> None:
     world = parse_world(_world("\n<teapot/>"), source="w.sdf")
     assert world.warnings == ["w.sdf:2: <teapot> in <world> is not simulated; it was skipped"]
+
+
+def test_links_of_one_model_do_not_collide_unless_self_collide() -> None:
+    two = """<model name="m"><link name="a"><collision name="c"><geometry><sphere>
+    <radius>0.1</radius></sphere></geometry></collision></link><link name="b">
+    <collision name="c"><geometry><sphere><radius>0.1</radius></sphere></geometry></collision>
+    </link>{extra}</model>"""
+    apart = parse_world(_world(two.format(extra="")))
+    assert len(apart.spec.excludes) == 1
+    together = parse_world(_world(two.format(extra="<self_collide>true</self_collide>")))
+    assert len(together.spec.excludes) == 0
+    nested = parse_world(_world(two.format(extra="\n<model name='inner'/>")), source="n.sdf")
+    assert nested.warnings == [
+        "n.sdf:5: <model> inside model 'm' (a nested model) is not simulated; it was skipped"]

@@ -540,6 +540,16 @@ class _Loader:
 
         for link_name in link_els:
             build(link_name, ())
+        if not self.flag(model_el, "self_collide", False):
+            # SDF's default: the links of one model do not collide with each other.
+            names = [f"{model_name}::{n}" for n in link_els]
+            for i, first_body in enumerate(names):
+                for second_body in names[i + 1:]:
+                    spec.add_exclude(bodyname1=first_body, bodyname2=second_body)
+        for child in model_el:
+            if child.tag in ("model", "include"):
+                self.warn(child, f"<{child.tag}> inside model '{model_name}' (a nested model) "
+                          "is not simulated; it was skipped")
         first = links[0].get("name", "")
         return ModelInfo(
             name=model_name,
