@@ -78,6 +78,7 @@ def run_executable(args: argparse.Namespace) -> int:
 
 def _run_registered(main: object, argv: list[str], named: dict[str, str]) -> int:
     from ar4sim.launch.execution.graph_seam import open_graph_context
+    from ar4sim.launch.execution.node_logging import ros_console_logging
     from ar4sim.nodes.registry import Main, RunContext
 
     graph = open_graph_context()
@@ -89,7 +90,8 @@ def _run_registered(main: object, argv: list[str], named: dict[str, str]) -> int
     previous = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         entry: Main = main  # type: ignore[assignment]
-        return int(entry(run) or 0)
+        with ros_console_logging():
+            return int(entry(run) or 0)
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)

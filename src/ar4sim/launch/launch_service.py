@@ -72,6 +72,7 @@ class LaunchService:
     async def run_async(self, *, shutdown_when_idle: bool = True) -> int:
         """Run until shutdown inside the running event loop; return the exit code."""
         from ar4sim.launch.compat_aliases import ros_launch_aliases
+        from ar4sim.launch.execution.node_logging import ros_console_logging
         from ar4sim.launch.execution.runtime import LaunchRuntime
 
         self._started_at = time.monotonic()
@@ -90,7 +91,7 @@ class LaunchService:
         saved_streams = sys.stdout, sys.stderr
         sys.stdout, sys.stderr = runtime.stdout_router, runtime.stderr_router  # type: ignore[assignment]
         try:
-            with ros_launch_aliases():
+            with ros_launch_aliases(), ros_console_logging():
                 for entity in self._entities:
                     self._visit_guarded(entity)
                 await self._loop(queue, shutdown_when_idle)
