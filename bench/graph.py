@@ -3,6 +3,8 @@
 Messages are sensor_msgs/msg/JointState with 8 joints. Latency is one-way, from `publish` to the
 subscription callback (CLOCK_MONOTONIC, shared by the processes of a host), with messages paced so
 none waits behind another; throughput is a burst, counted where it is received.
+The same two processes also time a bare Zenoh put of 8 bytes (`xproc_zenoh_*`): the floor that
+the machine and Zenoh give, whatever the graph does on top.
 Prints one JSON line. Goals: inproc_p99_us <= 100, xproc_p99_us <= 1000,
 inproc_msgs_per_s >= 50000.
 """
@@ -27,6 +29,7 @@ BURST = 30000
 XPROC_LATENCY_SAMPLES = 1500
 XPROC_PERIOD_S = 0.002
 QUEUE = QoSProfile(depth=BURST)
+RAW_KEY = "ar4sim_bench/raw"
 
 
 def joint_state(ctx: Context, seq: int) -> Any:
@@ -126,6 +129,13 @@ def child() -> None:
     with Context() as ctx:
         node = Node(ctx, "bench_remote_listener")
         receiver = Receiver(node, "/bench/xproc")
+        raw: list[int] = []
+        raw_sub = ctx.session.declare_subscriber(
+            RAW_KEY,
+            lambda s: raw.append(
+                time.monotonic_ns() - int.from_bytes(s.payload.to_bytes(), "little")
+            ),
+        )
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         stop = threading.Event()
@@ -144,8 +154,9 @@ def child() -> None:
         rate = receiver.count / max(1e-9, (receiver.last_ns - receiver.first_ns) / 1e9)
         stop.set()
         thread.join()
+        raw_sub.undeclare()
         print(json.dumps({"latencies": paced, "burst_received": receiver.count,
-                          "burst_rate": rate}), flush=True)  # fmt: skip
+                          "burst_rate": rate, "raw": raw}), flush=True)  # fmt: skip
 
 
 def xproc(ctx: Context) -> dict[str, float]:
@@ -165,6 +176,9 @@ def xproc(ctx: Context) -> dict[str, float]:
         deadline = time.monotonic() + 10
         while not pub._remote_matched and time.monotonic() < deadline:
             time.sleep(0.01)
+        for _ in range(XPROC_LATENCY_SAMPLES):
+            ctx.session.put(RAW_KEY, time.monotonic_ns().to_bytes(8, "little"))
+            time.sleep(XPROC_PERIOD_S)
         msg = joint_state(ctx, 0)
         for _ in range(XPROC_LATENCY_SAMPLES):
             pub.publish(stamp(msg))
@@ -184,11 +198,14 @@ def xproc(ctx: Context) -> dict[str, float]:
             proc.kill()
             proc.wait()
     p50, p99 = percentiles(report["latencies"][100:])
+    raw_p50, raw_p99 = percentiles(report["raw"][100:])
     return {
         "xproc_p50_us": p50,
         "xproc_p99_us": p99,
         "xproc_msgs_per_s": round(report["burst_rate"]),
         "xproc_burst_received": report["burst_received"],
+        "xproc_zenoh_p50_us": raw_p50,
+        "xproc_zenoh_p99_us": raw_p99,
     }
 
 
