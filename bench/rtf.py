@@ -85,26 +85,29 @@ def main() -> None:
     server = WorldServer(context, world)
     steps = round(SIM_SECONDS / world.step_size_s)
     chunk = 2000  # 2 s of sim time: each trajectory lasts 2 s, then the next one goes
-    start = time.perf_counter()
+    # Raw stepping runs on its own state of the same model, chunk for chunk after the full
+    # one, so that a machine whose load changes slows both alike.
+    model = world.model
+    raw_data = mujoco.MjData(model)
+    full_wall = raw_wall = 0.0
     done = 0
     flip = 1.0
     while done < steps:
+        count = min(chunk, steps - done)
+        start = time.perf_counter()
         for i, robot in enumerate(robots):
             send_trajectory(robot, flip if i == 0 else -flip, world.time_s)
-        status = world.step(min(chunk, steps - done))
+        status = world.step(count)
+        full_wall += time.perf_counter() - start
         assert status.ok, status.errors
+        start = time.perf_counter()
+        for _ in range(count):
+            mujoco.mj_step(model, raw_data)
+        raw_wall += time.perf_counter() - start
         done += status.steps
         flip = -flip
-    full_wall = time.perf_counter() - start
     moved = max(abs(float(v)) for v in world.data.qpos)
     assert moved > 0.05, "the arms did not follow their trajectories"
-
-    model = world.model
-    data = mujoco.MjData(model)
-    start = time.perf_counter()
-    for _ in range(steps):
-        mujoco.mj_step(model, data)
-    raw_wall = time.perf_counter() - start
 
     server.close()
     context.close()

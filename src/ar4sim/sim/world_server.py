@@ -6,7 +6,8 @@ It owns a World and the thread that steps it, and offers (for world `<name>`):
   millisecond of wall time, so an unpaced world does not flood the graph), and every 0.1 s of
   wall time while the world is paused;
 - `/world/<name>/pose/info` (tf2_msgs/msg/TFMessage): every model's pose in the world frame
-  (`world` → model name), at `pose_publish_rate` Hz of simulated time;
+  (`<name>` → model name), at `pose_publish_rate_hz` of simulated time (and no faster in wall
+  time);
 - `/world/<name>/control` (ros_gz_interfaces/srv/ControlWorld): `pause` true/false pauses or
   runs; `step` or `multi_step` N pauses and steps 1 or N steps; `reset.all`, `reset.model_only`
   or `reset.time_only` resets; `run_to_sim_time` runs until that time, then pauses;
@@ -101,6 +102,7 @@ class WorldServer:
         self._last_clock_wall = 0.0
         self._pose_period_ns = max(1, round(NS_PER_S / pose_publish_rate_hz))
         self._next_pose_ns = 0
+        self._last_pose_wall = 0.0
         self._run_until_ns: int | None = None
         name = world.name
         self.clock_pub = self.node.create_publisher("rosgraph_msgs/msg/Clock", CLOCK_TOPIC, 10)
@@ -165,8 +167,12 @@ class WorldServer:
         now_ns = world.time_ns
         self._publish_clock()
         if now_ns >= self._next_pose_ns:
-            self._next_pose_ns = now_ns + self._pose_period_ns
-            self.pose_pub.publish(self.pose_message())
+            wall = time.monotonic()
+            # Unpaced, sim time outruns the wall clock: poses at most at their rate of wall time.
+            if wall - self._last_pose_wall >= self._pose_period_ns / NS_PER_S:
+                self._last_pose_wall = wall
+                self._next_pose_ns = now_ns + self._pose_period_ns
+                self.pose_pub.publish(self.pose_message())
         if self._run_until_ns is not None and now_ns >= self._run_until_ns:
             self._run_until_ns = None
             world.pause()
