@@ -19,7 +19,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
 
 if TYPE_CHECKING:
-    from ar4sim.graph import Context
+    from ar4sim.graph import Context, Node
     from ar4sim.msgs.store import TypeStore
 
 EXIT_OK = 0
@@ -179,6 +179,17 @@ def open_context() -> Iterator[Context]:
         ctx.close()
 
 
+def cli_node(ctx: Context, role: str, name: str | None = None) -> Node:
+    """Return the node a command acts through: hidden (`_ar4sim_<role>_<pid>`), no parameters.
+
+    As ros2cli names its own nodes: a leading '_' keeps it out of `node list`, the process id
+    keeps two commands apart.
+    """
+    from ar4sim.graph import Node
+
+    return Node(ctx, name or f"_ar4sim_{role}_{os.getpid()}", start_parameter_services=False)
+
+
 def wait_until(
     found: Callable[[], T | None], timeout_s: float | None, what: str, poll_s: float = _POLL_S
 ) -> T:
@@ -282,14 +293,13 @@ def parse_values(text: str, what: str) -> dict[str, Any]:
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc)
         raise UsageError(
-            f"{what} is not valid YAML{where}: {problem}; expected a mapping such as"
-            " \"{data: hi}\""
+            f'{what} is not valid YAML{where}: {problem}; expected a mapping such as "{{data: hi}}"'
         ) from exc
     if loaded is None:
         return {}
     if not isinstance(loaded, dict):
         raise UsageError(
-            f"{what} must be a YAML mapping of field names to values (e.g. \"{{data: hi}}\"),"
+            f'{what} must be a YAML mapping of field names to values (e.g. "{{data: hi}}"),'
             f" got {type(loaded).__name__} {text!r}"
         )
     return loaded

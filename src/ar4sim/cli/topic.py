@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import sys
 import threading
 import time
@@ -312,11 +311,6 @@ def _type(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _cli_node_name(kind: str) -> str:
-    # Hidden (leading '_'), and unique per process, as ros2cli names its own nodes.
-    return f"_ar4sim_{kind}_{os.getpid()}"
-
-
 def _topic_type(ctx: Context, name: str, given: str | None, timeout_s: float | None) -> str:
     """Return the message type to use on `name`: the given one, else the one the graph shows."""
     store = _graph.message_store()
@@ -349,11 +343,11 @@ def _echo(args: argparse.Namespace) -> int:
     truncate = None if args.full_length else args.truncate_length
     started = time.monotonic()
     with _graph.open_context() as ctx:
-        from ar4sim.graph import Node, SingleThreadedExecutor
+        from ar4sim.graph import SingleThreadedExecutor
 
         type_name = _topic_type(ctx, name, args.message_type, args.timeout)
         qos = _qos_from_args(args, ctx.graph.publishers(name))
-        node = Node(ctx, _cli_node_name("echo"), start_parameter_services=False)
+        node = _graph.cli_node(ctx, "echo")
         printer = _EchoPrinter(path, args.field, truncate, args.once)
         node.create_subscription(type_name, name, printer.on_message, qos)
         executor = SingleThreadedExecutor()
@@ -424,9 +418,7 @@ def _pub(args: argparse.Namespace) -> int:
         raise UsageError("--timeout/--max-wait-time-secs only applies with -w, --once or --times")
     period_s = 1.0 / args.rate
     with _graph.open_context() as ctx:
-        from ar4sim.graph import Node
-
-        node = Node(ctx, args.node_name or _cli_node_name("pub"), start_parameter_services=False)
+        node = _graph.cli_node(ctx, "pub", args.node_name)
         try:
             publisher = node.create_publisher(type_name, name, _qos_from_args(args, None))
             if wait_for:
@@ -562,7 +554,7 @@ def _hz(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.topic_name)
     started = time.monotonic()
     with _graph.open_context() as ctx:
-        from ar4sim.graph import Node, SingleThreadedExecutor
+        from ar4sim.graph import SingleThreadedExecutor
         from ar4sim.graph.qos import qos_profile_sensor_data
 
         if _publisher_types(ctx, name) is None:
@@ -576,7 +568,7 @@ def _hz(args: argparse.Namespace) -> int:
         )
         type_name = _topic_type(ctx, name, None, left)
         meter = RateMeter(args.window_size)
-        node = Node(ctx, _cli_node_name("hz"), start_parameter_services=False)
+        node = _graph.cli_node(ctx, "hz")
         node.create_subscription(
             type_name, name, lambda _msg: meter.add(time.monotonic_ns()), qos_profile_sensor_data
         )

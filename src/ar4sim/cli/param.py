@@ -1,0 +1,306 @@
+"""`ar4sim param`: list, get, set and dump, over the nodes' rcl_interfaces parameter services.
+
+Syntax and output are those of `ros2 param`; `dump` prints a params file (`/node:` →
+`ros__parameters:` → nested names) that `--params-file` reads back.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from typing import TYPE_CHECKING, Any
+
+from ar4sim.cli import _graph
+from ar4sim.cli._graph import (
+    EXIT_FAILURE,
+    EXIT_OK,
+    CommandFailedError,
+    UsageError,
+    command,
+    print_line,
+)
+from ar4sim.cli.node import node_names, wait_for_node
+from ar4sim.cli.service import call_service
+
+if TYPE_CHECKING:
+    from ar4sim.graph import Context, Node
+
+DEFAULT_SERVICE_TIMEOUT_S = 5.0
+"""How long to wait for a node's parameter services (ros2 waits as long)."""
+
+# rcl_interfaces/msg/ParameterType value: (what `param get` prints before it, type name).
+PARAMETER_LABELS: dict[int, tuple[str, str]] = {
+    0: ("Parameter not set.", "not set"),
+    1: ("Boolean value is:", "boolean"),
+    2: ("Integer value is:", "integer"),
+    3: ("Double value is:", "double"),
+    4: ("String value is:", "string"),
+    5: ("Byte values are:", "byte array"),
+    6: ("Boolean values are:", "boolean array"),
+    7: ("Integer values are:", "integer array"),
+    8: ("Double values are:", "double array"),
+    9: ("String values are:", "string array"),
+}
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the `param` verb and its sub-verbs."""
+    parser = sub.add_parser("param", help="read and change node parameters (as `ros2 param`)")
+    verbs = _graph.add_verb_parsers(parser, "param_verb")
+
+    p = verbs.add_parser("list", help="print the parameter names of one node or of all")
+    p.add_argument("node_name", nargs="?", help="full node name (default: every node)")
+    p.add_argument("--filter", help="only names matching this regular expression")
+    p.add_argument("--param-type", action="store_true", help="also print each type")
+    p.add_argument("--include-hidden-nodes", action="store_true", help="hidden nodes too")
+    _add_timeout(p)
+    p.set_defaults(func=command(_list))
+
+    p = verbs.add_parser("get", help="print a parameter's value")
+    p.add_argument("node_name", help="full node name (e.g. '/left/controller_manager')")
+    p.add_argument("parameter_name", help="parameter name (e.g. 'update_rate')")
+    p.add_argument("--hide-type", action="store_true", help="print only the value")
+    _add_timeout(p)
+    p.set_defaults(func=command(_get))
+
+    p = verbs.add_parser("set", help="set a parameter; VALUE is YAML (1, 2.5, true, [1, 2], text)")
+    p.add_argument("node_name", help="full node name")
+    p.add_argument("parameter_name", help="parameter name")
+    p.add_argument("value", help="new value as YAML")
+    _add_timeout(p)
+    p.set_defaults(func=command(_set))
+
+    p = verbs.add_parser("dump", help="print a node's parameters as a params file")
+    p.add_argument("node_name", help="full node name")
+    _add_timeout(p)
+    p.set_defaults(func=command(_dump))
+
+
+def _add_timeout(parser: argparse.ArgumentParser) -> None:
+    _graph.add_timeout_argument(
+        parser, "the node and its parameter services", default=DEFAULT_SERVICE_TIMEOUT_S
+    )
+
+
+# ---------------------------------------------------------------------- conversions
+
+
+def value_from_text(text: str) -> Any:
+    """Return the value `ros2 param set` makes of `text`: YAML scalars and lists, else the text."""
+    import yaml
+
+    from ar4sim.graph.parameters import ParameterError, ParameterType
+
+    try:
+        loaded = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+    if isinstance(loaded, bool | int | float | str):
+        return loaded
+    if isinstance(loaded, list) and loaded:
+        try:
+            kind = ParameterType.from_value(loaded)
+        except ParameterError:
+            return text
+        return loaded if kind is not ParameterType.BYTE_ARRAY else text
+    return text
+
+
+def value_fields(text: str) -> dict[str, Any]:
+    """Return the rcl_interfaces/msg/ParameterValue fields `ros2 param set` sends for `text`."""
+    from ar4sim.graph.parameters import Parameter, parameter_value_to_dict
+
+    return parameter_value_to_dict(Parameter("value", value_from_text(text)))
+
+
+def value_to_python(value: Any) -> Any:
+    """Return the Python value of a ParameterValue message (None where not set)."""
+    from ar4sim.graph.parameters import ParameterError, parameter_from_fields
+
+    try:
+        return parameter_from_fields("value", value).value
+    except ParameterError as exc:
+        raise CommandFailedError(
+            f"the node answered a parameter value ar4sim cannot read: {exc}"
+        ) from exc
+
+
+def nest(flat: dict[str, Any]) -> dict[str, Any]:
+    """Return dotted parameter names as nested mappings ('a.b': 1 → {'a': {'b': 1}})."""
+    tree: dict[str, Any] = {}
+    for name, value in flat.items():
+        head, *rest = name.split(".")
+        node = tree
+        while rest:
+            node = node.setdefault(head, {})
+            head, *rest = rest
+        node[head] = value
+    return tree
+
+
+# ------------------------------------------------------------------------- services
+
+
+class _ParameterClient:
+    """Calls to one node's parameter services."""
+
+    def __init__(self, node: Node, target: str, timeout_s: float) -> None:
+        self._node = node
+        self._target = target.rstrip("/")
+        self._timeout_s = timeout_s
+        self._store = _graph.message_store()
+
+    def call(self, service: str, values: dict[str, Any]) -> Any:
+        """Return the response of `<node>/<service>` to a request filled from `values`."""
+        type_name = f"rcl_interfaces/srv/{_SERVICE_TYPES[service]}"
+        request = _graph.fill(self._store, f"{type_name}_Request", values, "request")
+        name = f"{self._target}/{service}"
+        client = self._node.create_client(type_name, name)
+        try:
+            if not client.wait_for_service(timeout_s=self._timeout_s):
+                raise _graph.WaitTimeoutError(
+                    f"no parameter service {name} appeared within {self._timeout_s} s"
+                    f" (is {self._target} a node with parameter services?)"
+                )
+            return call_service(client, request, self._timeout_s)
+        finally:
+            self._node.destroy_client(client)
+
+    def names(self) -> list[str]:
+        """Return the sorted parameter names of the node."""
+        response = self.call("list_parameters", {})
+        return sorted(str(n) for n in response.result.names)
+
+    def values(self, names: list[str]) -> list[Any]:
+        """Return the ParameterValue messages of `names`."""
+        return list(self.call("get_parameters", {"names": names}).values)
+
+    def types(self, names: list[str]) -> dict[str, int]:
+        """Return the ParameterType of each of `names`."""
+        response = self.call("describe_parameters", {"names": names})
+        return {str(d.name): int(d.type) for d in response.descriptors}
+
+
+_SERVICE_TYPES = {
+    "list_parameters": "ListParameters",
+    "get_parameters": "GetParameters",
+    "set_parameters": "SetParameters",
+    "describe_parameters": "DescribeParameters",
+}
+
+
+def _absolute_node(name: str) -> str:
+    return name if name.startswith("/") else "/" + name
+
+
+def _session(ctx: Context) -> Node:
+    return _graph.cli_node(ctx, "param")
+
+
+# ----------------------------------------------------------------------------- verbs
+
+
+def _list(args: argparse.Namespace) -> int:
+    pattern = None
+    if args.filter is not None:
+        try:
+            pattern = re.compile(args.filter)
+        except re.error as exc:
+            raise UsageError(
+                f"--filter '{args.filter}' is not a regular expression: {exc}"
+            ) from None
+    with _graph.open_context() as ctx:
+        if args.node_name:
+            targets = [_absolute_node(args.node_name)]
+            wait_for_node(ctx, targets[0], args.timeout)
+        else:
+            _graph.settle(_graph.DEFAULT_SPIN_TIME_S)
+            targets = node_names(ctx, args.include_hidden_nodes)
+        node = _session(ctx)
+        failed = False
+        try:
+            for target in targets:
+                client = _ParameterClient(node, target, args.timeout)
+                try:
+                    names = client.names()
+                except _graph.CliError as exc:
+                    if args.node_name:
+                        raise
+                    print(f"error: {exc}", file=sys.stderr, flush=True)
+                    failed = True
+                    continue
+                if pattern is not None:
+                    names = [n for n in names if pattern.match(n)]
+                if not args.node_name and names:
+                    print_line(f"{target}:")
+                types = client.types(names) if args.param_type and names else {}
+                for name in names:
+                    if args.param_type:
+                        kind = PARAMETER_LABELS.get(types.get(name, 0), ("", "unknown"))[1]
+                        print_line(f"  {name} (type: {kind})")
+                    else:
+                        print_line(f"  {name}")
+        finally:
+            node.destroy_node()
+    return EXIT_FAILURE if failed else EXIT_OK
+
+
+def _get(args: argparse.Namespace) -> int:
+    target = _absolute_node(args.node_name)
+    with _graph.open_context() as ctx:
+        wait_for_node(ctx, target, args.timeout)
+        node = _session(ctx)
+        try:
+            values = _ParameterClient(node, target, args.timeout).values([args.parameter_name])
+        finally:
+            node.destroy_node()
+    if not values or int(values[0].type) == 0:
+        raise CommandFailedError(
+            f"parameter '{args.parameter_name}' is not set on {target}"
+            f" (`ar4sim param list {target}` lists its parameters)"
+        )
+    value = values[0]
+    python = value_to_python(value)
+    label = PARAMETER_LABELS[int(value.type)][0]
+    print_line(str(python) if args.hide_type else f"{label} {python}")
+    return EXIT_OK
+
+
+def _set(args: argparse.Namespace) -> int:
+    target = _absolute_node(args.node_name)
+    parameter = {"name": args.parameter_name, "value": value_fields(args.value)}
+    with _graph.open_context() as ctx:
+        wait_for_node(ctx, target, args.timeout)
+        node = _session(ctx)
+        try:
+            response = _ParameterClient(node, target, args.timeout).call(
+                "set_parameters", {"parameters": [parameter]}
+            )
+        finally:
+            node.destroy_node()
+    result = response.results[0]
+    reason = f": {result.reason}" if result.reason else ""
+    if result.successful:
+        print_line(f"Set parameter successful{reason}")
+        return EXIT_OK
+    print(f"Setting parameter failed{reason}", file=sys.stderr, flush=True)
+    return EXIT_FAILURE
+
+
+def _dump(args: argparse.Namespace) -> int:
+    import yaml
+
+    target = _absolute_node(args.node_name)
+    with _graph.open_context() as ctx:
+        wait_for_node(ctx, target, args.timeout)
+        node = _session(ctx)
+        try:
+            client = _ParameterClient(node, target, args.timeout)
+            names = client.names()
+            values = client.values(names) if names else []
+        finally:
+            node.destroy_node()
+    flat = {name: value_to_python(value) for name, value in zip(names, values, strict=False)}
+    print_line(yaml.safe_dump({target: {"ros__parameters": nest(flat)}}, default_flow_style=False))
+    return EXIT_OK

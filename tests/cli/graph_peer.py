@@ -1,0 +1,77 @@
+"""A small graph in its own process for the CLI tests: a service, an action server, parameters.
+
+Run as `python graph_peer.py`; it prints `ready` once every entity exists and runs until stdin
+closes or it gets SIGINT/SIGTERM.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+import time
+from typing import Any
+
+from ar4sim.graph import ActionServer, Context, GoalResponse, MultiThreadedExecutor, Node
+from ar4sim.msgs import default_store
+
+
+def main() -> int:
+    store = default_store()
+    stop = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    signal.signal(signal.SIGINT, lambda *_: stop.set())
+    with Context() as ctx:
+        node = Node(ctx, "cli_peer", namespace="/demo")
+        node.declare_parameter("rate", 10)
+        node.declare_parameter("label", "peer")
+        node.declare_parameter("gains.kp", 1.5)
+        node.declare_parameter("flags", [True, False])
+
+        def add(request: Any, response: Any) -> Any:
+            response.sum = request.a + request.b
+            return response
+
+        node.create_service("example_interfaces/srv/AddTwoInts", "/add_two_ints", add)
+
+        def goal_callback(goal: Any) -> Any:
+            return GoalResponse.REJECT if goal.order < 0 else GoalResponse.ACCEPT
+
+        def execute(handle: Any) -> Any:
+            order = handle.request.order
+            sequence = [0, 1][: max(order, 0)]
+            feedback = store.new("example_interfaces/action/Fibonacci_Feedback")
+            for _ in range(2, order):
+                sequence.append(sequence[-1] + sequence[-2])
+                feedback.sequence = list(sequence)
+                handle.publish_feedback(feedback)
+                time.sleep(0.02)
+            result = store.new("example_interfaces/action/Fibonacci_Result")
+            result.sequence = list(sequence)
+            if order > 10:
+                handle.abort()
+            else:
+                handle.succeed()
+            return result
+
+        ActionServer(
+            node,
+            "example_interfaces/action/Fibonacci",
+            "/fibonacci",
+            execute,
+            goal_callback=goal_callback,
+        )
+        executor = MultiThreadedExecutor()
+        executor.add_node(node)
+        spinner = threading.Thread(target=executor.spin, daemon=True)
+        spinner.start()
+        threading.Thread(target=lambda: (sys.stdin.read(), stop.set()), daemon=True).start()
+        print("ready", flush=True)
+        stop.wait()
+        executor.shutdown()
+        node.destroy_node()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,187 @@
+"""`ar4sim service|action|node|param` against a graph peer running in another process."""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+import yaml
+
+Background = Cli = Any
+
+
+def test_service_call_across_processes(cli: Cli, peer: Background) -> None:
+    out = cli.run(
+        "service",
+        "call",
+        "/add_two_ints",
+        "example_interfaces/srv/AddTwoInts",
+        "{a: 2, b: 3}",
+        "--timeout",
+        "10",
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines() == [
+        "requester: making request: example_interfaces.srv.AddTwoInts_Request(a=2, b=3)",
+        "",
+        "response:",
+        "example_interfaces.srv.AddTwoInts_Response(sum=5)",
+        "",
+    ]
+
+
+def test_service_list_and_type(cli: Cli, peer: Background) -> None:
+    listed = cli.run("service", "list", "-t").stdout.splitlines()
+    assert "/add_two_ints [example_interfaces/srv/AddTwoInts]" in listed
+    # The peer's parameter services, as every node has them.
+    assert "/demo/cli_peer/get_parameters [rcl_interfaces/srv/GetParameters]" in listed
+    assert (
+        cli.run("service", "type", "/add_two_ints").stdout == "example_interfaces/srv/AddTwoInts\n"
+    )
+
+
+def test_service_call_without_a_server_times_out(cli: Cli) -> None:
+    out = cli.run("service", "call", "/nobody", "std_srvs/srv/Trigger", "--timeout", "0.5")
+    assert out.returncode == 1
+    assert "waiting for service to become available..." in out.stdout
+    assert out.stderr == "error: no server for /nobody appeared within 0.5 s\n"
+
+
+def test_service_call_with_a_bad_request_is_exit_2(cli: Cli) -> None:
+    out = cli.run("service", "call", "/add_two_ints", "example_interfaces/srv/AddTwoInts", "{a: x}")
+    assert out.returncode == 2
+    assert "field 'a'" in out.stderr and "expected int64" in out.stderr
+    wrong_kind = cli.run("service", "call", "/add_two_ints", "std_msgs/msg/String")
+    assert wrong_kind.returncode == 2 and "service type" in wrong_kind.stderr
+
+
+def test_send_goal_with_feedback(cli: Cli, peer: Background) -> None:
+    out = cli.run(
+        "action",
+        "send_goal",
+        "/fibonacci",
+        "example_interfaces/action/Fibonacci",
+        "{order: 5}",
+        "--feedback",
+        "--timeout",
+        "15",
+    )
+    assert out.returncode == 0, out.stderr
+    text = out.stdout
+    assert text.startswith(
+        "Waiting for an action server to become available...\nSending goal:\n     order: 5\n\n"
+    )
+    assert re.search(r"^Goal accepted with ID: [0-9a-f]{32}$", text, re.M)
+    assert "Feedback:\n    sequence:\n- 0\n- 1\n- 1\n" in text
+    assert "Result:\n    sequence:\n- 0\n- 1\n- 1\n- 2\n- 3\n" in text
+    assert text.rstrip().endswith("Goal finished with status: SUCCEEDED")
+
+
+def test_send_goal_rejected_and_aborted(cli: Cli, peer: Background) -> None:
+    rejected = cli.run(
+        "action",
+        "send_goal",
+        "/fibonacci",
+        "example_interfaces/action/Fibonacci",
+        "{order: -1}",
+        "--timeout",
+        "15",
+    )
+    assert rejected.returncode == 0, rejected.stderr
+    assert rejected.stdout.rstrip().endswith("Goal was rejected.")
+    aborted = cli.run(
+        "action",
+        "send_goal",
+        "/fibonacci",
+        "example_interfaces/action/Fibonacci",
+        "{order: 11}",
+        "--timeout",
+        "15",
+    )
+    assert aborted.returncode == 0, aborted.stderr
+    assert aborted.stdout.rstrip().endswith("Goal finished with status: ABORTED")
+
+
+def test_send_goal_without_a_server_times_out(cli: Cli) -> None:
+    out = cli.run(
+        "action",
+        "send_goal",
+        "/nowhere",
+        "example_interfaces/action/Fibonacci",
+        "{order: 1}",
+        "--timeout",
+        "0.5",
+    )
+    assert out.returncode == 1
+    assert out.stderr == "error: no action server for /nowhere appeared within 0.5 s\n"
+
+
+def test_send_goal_with_an_unknown_goal_field_is_exit_2(cli: Cli) -> None:
+    out = cli.run(
+        "action", "send_goal", "/fibonacci", "example_interfaces/action/Fibonacci", "{orders: 1}"
+    )
+    assert out.returncode == 2
+    assert "no such field; valid fields: order" in out.stderr
+
+
+def test_action_list_and_info(cli: Cli, peer: Background) -> None:
+    assert (
+        "/fibonacci [example_interfaces/action/Fibonacci]"
+        in cli.run("action", "list", "-t").stdout.splitlines()
+    )
+    info = cli.run("action", "info", "/fibonacci").stdout.splitlines()
+    assert info[0] == "Action: /fibonacci"
+    assert "Action servers: 1" in info and "    /demo/cli_peer" in info
+
+
+def test_node_list_and_info(cli: Cli, peer: Background) -> None:
+    assert "/demo/cli_peer" in cli.run("node", "list").stdout.splitlines()
+    info = cli.run("node", "info", "/demo/cli_peer")
+    assert info.returncode == 0, info.stderr
+    lines = info.stdout.splitlines()
+    assert lines[0] == "/demo/cli_peer"
+    titles = [line for line in lines if line.startswith("  ") and not line.startswith("    ")]
+    assert titles == [
+        "  Subscribers:",
+        "  Publishers:",
+        "  Service Servers:",
+        "  Service Clients:",
+        "  Action Servers:",
+        "  Action Clients:",
+    ]
+    assert "    /add_two_ints: example_interfaces/srv/AddTwoInts" in lines
+    assert "    /fibonacci: example_interfaces/action/Fibonacci" in lines
+
+
+def test_node_info_of_an_unknown_node(cli: Cli, peer: Background) -> None:
+    out = cli.run("node", "info", "/nobody", "--timeout", "0.3")
+    assert out.returncode == 1
+    assert "unable to find node '/nobody'" in out.stderr and "/demo/cli_peer" in out.stderr
+
+
+def test_param_list_get_set_dump(cli: Cli, peer: Background) -> None:
+    listed = cli.run("param", "list", "/demo/cli_peer")
+    assert listed.returncode == 0, listed.stderr
+    for name in ("  flags", "  gains.kp", "  label", "  rate"):
+        assert name in listed.stdout.splitlines()
+    assert cli.run("param", "get", "/demo/cli_peer", "rate").stdout == "Integer value is: 10\n"
+    assert cli.run("param", "get", "/demo/cli_peer", "gains.kp").stdout == "Double value is: 1.5\n"
+    changed = cli.run("param", "set", "/demo/cli_peer", "label", "robot")
+    assert changed.returncode == 0 and changed.stdout == "Set parameter successful\n"
+    assert cli.run("param", "get", "/demo/cli_peer", "label", "--hide-type").stdout == "robot\n"
+    dumped = yaml.safe_load(cli.run("param", "dump", "/demo/cli_peer").stdout)
+    params = dumped["/demo/cli_peer"]["ros__parameters"]
+    assert params["rate"] == 10 and params["gains"] == {"kp": 1.5}
+    assert params["flags"] == [True, False] and params["label"] == "robot"
+
+
+def test_param_set_of_the_wrong_type_fails(cli: Cli, peer: Background) -> None:
+    out = cli.run("param", "set", "/demo/cli_peer", "rate", "fast")
+    assert out.returncode == 1
+    assert out.stderr.startswith("Setting parameter failed")
+
+
+def test_param_get_of_an_unset_parameter(cli: Cli, peer: Background) -> None:
+    out = cli.run("param", "get", "/demo/cli_peer", "nope")
+    assert out.returncode == 1
+    assert "parameter 'nope' is not set on /demo/cli_peer" in out.stderr
