@@ -1,0 +1,74 @@
+"""`ar4sim run PACKAGE EXECUTABLE`, as `ros2 run` runs one executable."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+
+def test_run_hands_over_arguments_and_stops_on_sigint() -> None:
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "ar4sim",
+            "run",
+            "--named-arg",
+            "greeting:=hi",
+            "ar4sim_testing",
+            "echo",
+            "x",
+            "--ros-args",
+            "-r",
+            "__node:=e",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None
+    line = proc.stdout.readline()
+    assert line.startswith("echo "), line
+    seen = json.loads(line[len("echo ") :])
+    assert seen == {"argv": ["x", "--ros-args", "-r", "__node:=e"], "named": {"greeting": "hi"}}
+    time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=10)
+    assert proc.returncode == 0
+
+
+def test_run_exit_code_and_unknown_executable() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "ar4sim", "run", "ar4sim_testing", "echo", "--exit", "5"],
+        capture_output=True,
+        text=True,
+        timeout=30,
+        check=False,
+    )
+    assert done.returncode == 5
+    done = subprocess.run(
+        [sys.executable, "-m", "ar4sim", "run", "ar4sim_testing", "nope"],
+        capture_output=True,
+        text=True,
+        timeout=30,
+        check=False,
+    )
+    assert done.returncode == 1 and "it offers: echo, idle" in done.stderr
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ar4sim",
+            "run",
+            "--named-arg",
+            "colour:=red",
+            "ar4sim_testing",
+            "echo",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=30,
+        check=False,
+    )
+    assert done.returncode == 1 and "accepts: greeting, count" in done.stderr
