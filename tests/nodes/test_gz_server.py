@@ -84,9 +84,16 @@ def test_seed_world_server_spawn_and_joint_states(context: Context) -> None:
     assert server_codes == [0]
 
 
-def test_gz_server_refuses_bad_arguments(context: Context) -> None:
+def test_gz_server_refuses_bad_arguments_and_bad_worlds(
+    context: Context, tmp_path: Any, caplog: pytest.LogCaptureFixture
+) -> None:
     assert gz_server.main(RunContext(argv=["-g"], graph=context)) == 2
     assert gz_server.main(RunContext(argv=["/no/such.world"], graph=context)) == 2
+    bad = tmp_path / "bad.world"
+    bad.write_text("<sdf version='1.6'>\n<world name='w'>\n<physics>\n</world></sdf>\n")
+    with caplog.at_level("ERROR"):
+        assert gz_server.main(RunContext(argv=["-r", str(bad)], graph=context)) == 1
+    assert f"{bad}:4: not well-formed XML" in caplog.text
 
 
 def test_parameter_bridge_runs_for_the_seeds_spec_and_refuses_bad_ones(
