@@ -87,3 +87,27 @@ def test_domain_id_from_environment_and_bad_values(monkeypatch) -> None:
         Context()
     with pytest.raises(GraphError, match="domain_id must be an integer >= 0"):
         Context(domain_id=-3)
+
+
+def test_router_port_taken_by_something_else_warns_and_runs_alone(caplog) -> None:
+    import logging
+
+    with socket.socket() as squatter:
+        squatter.bind(("127.0.0.1", 0))
+        squatter.listen()
+        endpoint = f"tcp/127.0.0.1:{squatter.getsockname()[1]}"
+        with caplog.at_level(logging.WARNING), Context(router_endpoint=endpoint) as ctx:
+            assert not ctx.holds_router
+            node = Node(ctx, "alone")
+            got: list[str] = []
+            node.create_subscription(
+                "std_msgs/msg/String", "/solo", lambda m: got.append(m.data), 1
+            )
+            node.create_publisher("std_msgs/msg/String", "/solo", 1).publish(
+                ctx.store.new("std_msgs/msg/String", data="still works")
+            )
+            executor = SingleThreadedExecutor()
+            executor.add_node(node)
+            executor.spin_once(1.0)
+            assert got == ["still works"]
+    assert "does not answer as Zenoh" in caplog.text

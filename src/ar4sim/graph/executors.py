@@ -204,7 +204,8 @@ class MultiThreadedExecutor(Executor):
         super().__init__()
         import os
 
-        self.num_threads = num_threads or max(2, os.cpu_count() or 2)
+        # Blocking callbacks (an action's execute) must not starve the rest: at least four.
+        self.num_threads = num_threads or max(4, os.cpu_count() or 4)
 
     def _worker(self, stop: threading.Event) -> None:
         while not self._shutdown.is_set() and not stop.is_set():

@@ -14,6 +14,7 @@ Listening beyond loopback is opt-in: `Context(listen_all_interfaces=True)` or
 from __future__ import annotations
 
 import json
+import logging
 import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -27,6 +28,7 @@ DEFAULT_ROUTER = "tcp/127.0.0.1:7447"
 ROUTER_ENV = "AR4SIM_ROUTER"
 LISTEN_ALL_ENV = "AR4SIM_LISTEN_ALL"
 _TRUE = ("1", "true", "yes", "on")
+_log = logging.getLogger("ar4sim.graph")
 
 
 class TransportError(GraphError):
@@ -119,4 +121,11 @@ def open_session(settings: TransportSettings) -> tuple[zenoh.Session, bool]:
             f"the router endpoint {settings.router_endpoint} is taken but cannot be joined: "
             f"{exc}; set {ROUTER_ENV} to another endpoint"
         ) from exc
+    if not session.info.peers_zid() and not session.info.routers_zid():
+        _log.warning(
+            "%s is taken by something that does not answer as Zenoh; this process runs on its "
+            "own until it can join (set %s to another endpoint to meet other processes)",
+            settings.router_endpoint,
+            ROUTER_ENV,
+        )
     return session, False
