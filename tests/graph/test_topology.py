@@ -93,8 +93,7 @@ def test_router_port_taken_by_something_else_warns_and_runs_alone(caplog) -> Non
     import logging
 
     with socket.socket() as squatter:
-        squatter.bind(("127.0.0.1", 0))
-        squatter.listen()
+        squatter.bind(("127.0.0.1", 0))  # holds the port, answers nothing
         endpoint = f"tcp/127.0.0.1:{squatter.getsockname()[1]}"
         with caplog.at_level(logging.WARNING), Context(router_endpoint=endpoint) as ctx:
             assert not ctx.holds_router
