@@ -12,6 +12,7 @@ from ar4sim.launch.execution.runtime import RunOptions
 from ar4sim.launch.launch_description import LaunchDescription
 from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
 from ar4sim.launch.launch_service import LaunchService
+from ar4sim.nodes.registry import ExecutableRegistry
 
 Runner = Callable[..., tuple[int, str]]
 
@@ -25,11 +26,13 @@ def run_launch(tmp_path: Path) -> Runner:
         processes: bool = False,
         timeouts_s: float = 2.0,
         arguments: list[tuple[str, str]] | None = None,
+        registry: ExecutableRegistry | None = None,
     ) -> tuple[int, str]:
         screen = io.StringIO()
         service = LaunchService(
             screen=screen,
             log_dir=tmp_path / "log",
+            registry=registry,
             options=RunOptions(
                 processes=processes, sigterm_timeout_s=timeouts_s, sigkill_timeout_s=timeouts_s
             ),

@@ -144,6 +144,11 @@ class Node(ExecuteProcess):
         return self.__executable
 
     @property
+    def node_arguments(self) -> list[list[Any]]:
+        """Return the arguments given, one list of substitutions each."""
+        return self.__arguments
+
+    @property
     def node_name(self) -> list[Any] | None:
         """Return the node name given, as substitutions (None: the executable's default)."""
         return self.__node_name

@@ -18,11 +18,15 @@ WORLD_SERVER = ("ros_gz_sim", "gz_server")
 
 
 def start_world_server(context):
-    # The registry is asked when the launch runs, so a server registered later is found.
-    from ar4sim.nodes.catalog import default_registry
+    # Asked when the launch runs, of the registry this launch uses, so that a server registered
+    # later (or left out on purpose) is seen as it is.
+    registry = context.runtime.registry if context.runtime is not None else None
+    if registry is None:
+        from ar4sim.nodes.catalog import default_registry
 
+        registry = default_registry()
     gz_args = LaunchConfiguration("gz_args").perform(context)
-    if WORLD_SERVER not in default_registry():
+    if WORLD_SERVER not in registry:
         return [
             LogInfo(msg=f"no world server exists yet; not starting one for gz_args '{gz_args}'")
         ]
