@@ -93,3 +93,26 @@ def test_spin_until_future_complete_times_out_and_completes(ctx: Context) -> Non
     assert soon.result() == 5
     executor.shutdown()
     assert executor.is_shutdown and executor.get_nodes() == []
+
+
+def test_overrunning_timer_in_exclusive_group_does_not_pile_up(ctx: Context) -> None:
+    node = Node(ctx, "overrun")
+    calls = 0
+    done: Future[bool] = Future()
+
+    def slow() -> None:
+        nonlocal calls
+        calls += 1
+        time.sleep(0.05)  # five periods
+        if calls == 3:
+            done.set_result(True)
+
+    node.create_timer(0.01, slow)
+    executor = MultiThreadedExecutor(num_threads=3)
+    executor.add_node(node)
+    started = time.process_time()
+    assert executor.spin_until_future_complete(done, timeout_s=5.0)
+    cpu_s = time.process_time() - started
+    executor.shutdown()
+    assert calls >= 3
+    assert cpu_s < 0.1, f"waiting threads spun: {cpu_s:.2f} s of CPU for 0.15 s of callbacks"

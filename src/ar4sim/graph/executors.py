@@ -43,6 +43,7 @@ class Executor:
         self._ready: queue.SimpleQueue[Waitable | None] = queue.SimpleQueue()
         self._shutdown = threading.Event()
         self._deferred: dict[int, list[Waitable]] = {}
+        self._deferred_ids: set[int] = set()
         self._deferred_lock = threading.Lock()
         self.error_count = 0
         self._error_lock = threading.Lock()
@@ -81,7 +82,9 @@ class Executor:
     # -- running -------------------------------------------------------------------------------
 
     def _timers(self) -> list[Timer]:
-        return [timer for node in self._nodes for timer in node._timers]
+        """Return the timers to watch: those of the nodes, less those waiting for their group."""
+        deferred = self._deferred_ids
+        return [t for node in self._nodes for t in node._timers if id(t) not in deferred]
 
     def _wait_s(self, timeout_s: float | None, timers: list[Timer]) -> float:
         wait = _IDLE_WAIT_S if timeout_s is None else max(0.0, timeout_s)
@@ -96,7 +99,13 @@ class Executor:
         group = entity.callback_group
         if not group.beginning_execution():
             with self._deferred_lock:
-                self._deferred.setdefault(id(group), []).append(entity)
+                if id(entity) not in self._deferred_ids:
+                    self._deferred_ids.add(id(entity))
+                    self._deferred.setdefault(id(group), []).append(entity)
+            # The running callback may have ended meanwhile, before this one was deferred.
+            if group.beginning_execution():
+                group.ending_execution()
+                self._requeue_deferred(group)
             return False
         try:
             work = entity._take()
@@ -123,10 +132,15 @@ class Executor:
             return True
         finally:
             group.ending_execution()
-            with self._deferred_lock:
-                waiting = self._deferred.pop(id(group), None)
+            self._requeue_deferred(group)
+
+    def _requeue_deferred(self, group: CallbackGroup) -> None:
+        with self._deferred_lock:
+            waiting = self._deferred.pop(id(group), None)
             for other in waiting or ():
-                self._ready.put(other)
+                self._deferred_ids.discard(id(other))
+        for other in waiting or ():
+            self._ready.put(other)
 
     def _run_due_timers(self, timers: list[Timer]) -> bool:
         ran = False
