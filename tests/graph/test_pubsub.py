@@ -154,3 +154,40 @@ def test_node_name_used_twice_is_a_warning_not_a_crash(
     assert "/dup/twin is already in the graph" in caplog.text
     assert first.get_fully_qualified_name() == second.get_fully_qualified_name()
     assert ctx.graph.wait_for(lambda g: g.node_names().count("/dup/twin") == 2, 2.0)
+
+
+def test_serialised_once_per_message_and_only_for_other_processes() -> None:
+    from ar4sim.msgs import TypeStore
+
+    class CountingStore(TypeStore):
+        serialized = 0
+
+        def serialize(self, msg, name):
+            CountingStore.serialized += 1
+            return super().serialize(msg, name)
+
+    with Context(store=CountingStore()) as ctx:
+        node = Node(ctx, "fanout")
+        got: list[object] = []
+        for _ in range(3):
+            node.create_subscription("std_msgs/msg/String", "/fan", got.append, 100)
+        pub = node.create_publisher("std_msgs/msg/String", "/fan", 10)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        before = CountingStore.serialized
+        for _ in range(5):
+            pub.publish(ctx.store.new("std_msgs/msg/String", data="x"))
+        assert spin_until(executor, lambda: len(got) == 15)
+        assert CountingStore.serialized == before  # nobody outside: nothing serialised
+        with Context(router_endpoint=ctx.settings.router_endpoint) as other:
+            remote: list[object] = []
+            Node(other, "far_reader").create_subscription(
+                "std_msgs/msg/String", "/fan", remote.append, 100
+            )
+            deadline = time.monotonic() + 3
+            while not pub._remote_matched and time.monotonic() < deadline:
+                time.sleep(0.01)
+            for _ in range(5):
+                pub.publish(ctx.store.new("std_msgs/msg/String", data="y"))
+            assert spin_until(executor, lambda: len(got) == 30)
+            assert CountingStore.serialized == before + 5  # once per message, not per reader
