@@ -1,7 +1,8 @@
-"""Hypothesis strategies that build random messages of any type from the store's field lists."""
+"""Message builders for tests: hypothesis strategies and deterministic filled samples."""
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
@@ -14,7 +15,8 @@ from ar4sim.msgs.store import NUMPY_DTYPES
 from ar4sim.msgs.values import INT_RANGES
 
 MAX_ITEMS = 3
-
+# Below this nesting depth, sequences of messages stay empty so that examples stay small.
+MAX_NESTED_DEPTH = 2
 
 # YAML readers fold some control characters (NEL, for one) into spaces, as ros2 does too.
 PRINTABLE = st.characters(blacklist_categories=("Cc", "Cs"))
@@ -22,9 +24,8 @@ PRINTABLE = st.characters(blacklist_categories=("Cc", "Cs"))
 
 def base_values(base: str, bound: int, printable: bool = False) -> st.SearchStrategy[Any]:
     if base in ("string", "wstring"):
-        return (
-            st.text(PRINTABLE, max_size=bound or 12) if printable else st.text(max_size=bound or 12)
-        )
+        alphabet = PRINTABLE if printable else st.characters(blacklist_categories=("Cs",))
+        return st.text(alphabet, max_size=bound or 12)
     if base == "bool":
         return st.booleans()
     if base == "float32":
@@ -35,14 +36,18 @@ def base_values(base: str, bound: int, printable: bool = False) -> st.SearchStra
     return st.integers(low, high)
 
 
-def field_values(store: TypeStore, desc: Any, printable: bool = False) -> st.SearchStrategy[Any]:
+def field_values(
+    store: TypeStore, desc: Any, printable: bool = False, depth: int = 0
+) -> st.SearchStrategy[Any]:
     node = desc[0]
     if node == Nodetype.BASE:
         return base_values(*desc[1], printable=printable)
     if node == Nodetype.NAME:
-        return messages(store, desc[1], printable)
+        return messages(store, desc[1], printable, depth + 1)
     (inner_node, inner), size = desc[1]
-    item = field_values(store, (inner_node, inner), printable)
+    if inner_node == Nodetype.NAME and node == Nodetype.SEQUENCE and depth >= MAX_NESTED_DEPTH:
+        return st.just([])
+    item = field_values(store, (inner_node, inner), printable, depth)
     if node == Nodetype.ARRAY:
         items = st.lists(item, min_size=size, max_size=size)
     else:
@@ -53,10 +58,43 @@ def field_values(store: TypeStore, desc: Any, printable: bool = False) -> st.Sea
     return items
 
 
-def messages(store: TypeStore, name: str, printable: bool = False) -> st.SearchStrategy[Any]:
+def messages(
+    store: TypeStore, name: str, printable: bool = False, depth: int = 0
+) -> st.SearchStrategy[Any]:
     fields = store.fields(name)
     if not fields:
         return st.just(store.new(name))
     return st.fixed_dictionaries(
-        {normalize_fieldname(f): field_values(store, d, printable) for f, d in fields}
+        {normalize_fieldname(f): field_values(store, d, printable, depth) for f, d in fields}
     ).map(lambda values: store.new(name, **values))
+
+
+def filled(store: TypeStore, name: str) -> Any:
+    """Return a message with every field set to a distinct non-default value, one item per list."""
+    counter = itertools.count(1)
+
+    def value(desc: Any) -> Any:
+        node = desc[0]
+        if node == Nodetype.BASE:
+            base = desc[1][0]
+            n = next(counter)
+            if base in ("string", "wstring"):
+                return f"s{n}"
+            if base == "bool":
+                return True
+            if base.startswith("float"):
+                return n + 0.5
+            return n % (INT_RANGES[base][1] + 1)
+        if node == Nodetype.NAME:
+            return build(desc[1])
+        (inner_node, inner), size = desc[1]
+        items = [value((inner_node, inner)) for _ in range(size if node == Nodetype.ARRAY else 1)]
+        if inner_node == Nodetype.BASE and inner[0] in NUMPY_DTYPES:
+            return np.array(items, dtype=NUMPY_DTYPES[inner[0]])
+        return items
+
+    def build(type_name: str) -> Any:
+        fields = store.fields(type_name)
+        return store.new(type_name, **{normalize_fieldname(f): value(d) for f, d in fields})
+
+    return build(name)

@@ -16,13 +16,20 @@ from ar4sim.msgs import (
     to_dict,
 )
 
-from .strategies import messages
+from .strategies import filled, messages
 
 STORE = default_store()
 CONTROL_TYPES = [
     name
     for name in STORE.names("msg", derived=True)
     if name.split("/")[0] in ("control_msgs", "controller_manager_msgs")
+]
+# A sample of the larger planning types, whose nesting is deepest.
+PLANNING_TYPES = [
+    "moveit_msgs/msg/DisplayTrajectory",
+    "moveit_msgs/msg/PlanningScene",
+    "moveit_msgs/action/MoveGroup_SendGoal_Request",
+    "moveit_msgs/srv/GetPositionIK_Response",
 ]
 
 
@@ -70,6 +77,15 @@ def test_control_types_round_trip(store: TypeStore, name: str, data: st.DataObje
     assert type(back) is type(msg)
     assert to_dict(back) == to_dict(msg)
     assert store.serialize(back, name) == raw
+
+
+@pytest.mark.parametrize("name", CONTROL_TYPES + PLANNING_TYPES)
+def test_filled_messages_round_trip(store: TypeStore, name: str) -> None:
+    msg = filled(store, name)
+    raw = store.serialize(msg, name)
+    back = store.deserialize(raw, name)
+    assert to_dict(back) == to_dict(msg)
+    assert to_dict(back) != to_dict(store.new(name)) or not store.fields(name)
 
 
 def test_control_type_list_is_complete() -> None:
@@ -188,3 +204,18 @@ def test_rosbags_typestore_reads_what_the_store_writes(store: TypeStore) -> None
     msg.feedback.joint_names = ["joint_1"]
     raw = store.serialize(msg, act.feedback_message)
     assert rb.deserialize_cdr(raw, act.feedback_message).feedback.joint_names == ["joint_1"]
+
+
+def test_bytes_are_unsigned_as_in_ros2(store: TypeStore) -> None:
+    # rosbags alone would read these back as int8 (-56).
+    name = "std_msgs/msg/Byte"
+    raw = store.serialize(store.new(name, data=200), name)
+    assert raw == bytes.fromhex("00010000c8")
+    assert store.deserialize(raw, name).data == 200
+    value = "rcl_interfaces/msg/ParameterValue"
+    msg = store.new(value, type=5, byte_array_value=bytes([200, 0, 255]))
+    back = store.deserialize(store.serialize(msg, value), value)
+    assert back.byte_array_value.dtype == np.uint8
+    assert back.byte_array_value.tolist() == [200, 0, 255]
+    # The hash still sees byte (octet), not uint8.
+    assert store.fields(name) == (("data", (1, ("byte", 0))),)

@@ -128,6 +128,8 @@ def test_required_interfaces_are_present(store: TypeStore) -> None:
             "control_msgs/action/GripperCommand",
             "control_msgs/action/ParallelGripperCommand",
             "example_interfaces/action/Fibonacci",
+            "moveit_msgs/action/MoveGroup",
+            "moveit_msgs/action/ExecuteTrajectory",
         ],
         "msg": [
             "control_msgs/msg/GripperCommand",
@@ -145,6 +147,9 @@ def test_required_interfaces_are_present(store: TypeStore) -> None:
             "controller_manager_msgs/msg/ControllerManagerActivity",
             "controller_manager_msgs/msg/NamedLifecycleState",
             "moveit_msgs/msg/ServoStatus",
+            "moveit_msgs/msg/DisplayTrajectory",
+            "moveit_msgs/msg/RobotState",
+            "moveit_msgs/msg/PlanningScene",
             "service_msgs/msg/ServiceEventInfo",
         ],
         "srv": [
@@ -179,6 +184,10 @@ def test_required_interfaces_are_present(store: TypeStore) -> None:
             ),
             "action_msgs/srv/CancelGoal",
             "moveit_msgs/srv/ServoCommandType",
+            "moveit_msgs/srv/GetPositionIK",
+            "moveit_msgs/srv/GetPositionFK",
+            "moveit_msgs/srv/GetCartesianPath",
+            "moveit_msgs/srv/GetMotionPlan",
             "example_interfaces/srv/AddTwoInts",
         ],
     }
@@ -472,6 +481,39 @@ def test_schema_text_layout(store: TypeStore) -> None:
 
 # Hashes compiled into Jazzy-era generated C headers (rosidl_generator_c type hash constants).
 BUILT_HASHES = {
+    "moveit_msgs/msg/RobotState": (
+        "RIHS01_7c516dc15713e545cb2836c5ca745fbdcfcc10de4855a41c83e6b4bf1afc3f83"
+    ),
+    "moveit_msgs/msg/CollisionObject": (
+        "RIHS01_74b0acd6d56be032bf4f764b2c2633f50588b5fb2bd71e97206c59052747cf7e"
+    ),
+    "moveit_msgs/msg/AttachedCollisionObject": (
+        "RIHS01_7fdfe7951a33a857f20fc42c9ed410a38d06dd0c209ac774ecea746dc487dc41"
+    ),
+    "moveit_msgs/msg/MoveItErrorCodes": (
+        "RIHS01_dcda8a9950cf6dd6ac221c2c0d2509f52f136afa0403dd19beacdf07e83e4a07"
+    ),
+    "moveit_msgs/msg/RobotTrajectory": (
+        "RIHS01_af1dc87fb94d13e5f233e9c210d2662fa06143a8b3c6aec47c57ad45074fcce8"
+    ),
+    "moveit_msgs/msg/PlanningSceneWorld": (
+        "RIHS01_e08e6a4a81ca6b6a6953ac758dadc2c949555093efea6a9a22d9accf62c2c099"
+    ),
+    "moveit_msgs/msg/PositionConstraint": (
+        "RIHS01_3758504dabfe337a1a660b29917e3405e5e858fdd6e9976edba04275396523df"
+    ),
+    "object_recognition_msgs/msg/ObjectType": (
+        "RIHS01_5eb3ee3976403366d7c50d7dbee8bec96b3bced1e752674a7194a35841632134"
+    ),
+    "sensor_msgs/msg/JointState": (
+        "RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e"
+    ),
+    "std_msgs/msg/Header": (
+        "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01"
+    ),
+    "trajectory_msgs/msg/JointTrajectory": (
+        "RIHS01_179b33eba59d676f6d967ac71fe35e7ca2f64b2f3928f4a018cec115e213796e"
+    ),
     "moveit_msgs/msg/ServoStatus": (
         "RIHS01_882a75f7648d6f8a9bf528e4787f51c58f2d5d88b702e450443d99f270e6936b"
     ),

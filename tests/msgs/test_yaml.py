@@ -237,3 +237,13 @@ def test_non_messages_are_refused() -> None:
         to_yaml(5)
     with pytest.raises(NotAMessageError):
         to_dict({"data": "hi"})
+
+
+def test_bytes_print_as_characters_like_rclpy(store: TypeStore) -> None:
+    assert to_yaml(store.new("std_msgs/msg/Byte", data=65)) == "data: A\n"
+    msg = store.new("std_msgs/msg/ByteMultiArray", data=[104, 105])
+    assert "data:\n- h\n- i\n" in to_yaml(msg)
+    assert fill_message(store, "std_msgs/msg/Byte", "{data: 200}").data == 200
+    assert fill_message(store, "std_msgs/msg/Byte", "{data: A}").data == 65
+    with pytest.raises(FieldError, match=r"256 is out of range for byte \[0, 255\]"):
+        fill_message(store, "std_msgs/msg/Byte", "{data: 256}")

@@ -120,6 +120,10 @@ class TypeStore:
             self._rb.register(parsed.typesdict)
         except TypesysError as exc:
             raise DefinitionError(f"cannot register interface types: {exc}") from exc
+        # The definitions as written, for hashes, field lists and text; rosbags gets its own
+        # copy with unsigned bytes.
+        self._definitions: dict[str, tuple[Any, Any]] = dict(self._rb.fielddefs)
+        self._use_unsigned_bytes()
         self._plans: dict[str, tuple[_FieldPlan, ...]] = {}
         self._texts = dict(parsed.texts)
         self._defaults: dict[str, Mapping[str, Any]] = {**_STORE_DEFAULTS, **parsed.defaults}
@@ -145,9 +149,20 @@ class TypeStore:
 
     # -- building ---------------------------------------------------------------------------
 
+    def _use_unsigned_bytes(self) -> None:
+        """Make rosbags read and write ``byte`` as uint8, as ROS 2 does.
+
+        rosbags keeps the ROS 1 meaning (int8), so a byte of 200 would come back as -56. The
+        wire layout is the same; only the Python values differ.
+        """
+        for name, (consts, fields) in self._definitions.items():
+            if any(_is_byte(desc) for _, desc in fields):
+                unsigned = [(f, _unsigned(desc) if _is_byte(desc) else desc) for f, desc in fields]
+                self._rb.fielddefs[name] = (consts, unsigned)
+
     def _collect_kinds(self, parsed: ParsedInterfaces) -> dict[str, str]:
         """Return the kind of every known name: messages, services and actions."""
-        kinds = {name: "msg" for name in self._rb.fielddefs}
+        kinds = {name: "msg" for name in self._definitions}
         kinds.update({name: "srv" for name in parsed.services})
         kinds.update({name: "action" for name in parsed.actions})
         return kinds
@@ -171,16 +186,16 @@ class TypeStore:
 
     def _raw_fields(self, name: str) -> Sequence[tuple[str, Any]]:
         """Return a message type's rosbags field list, placeholder member included."""
-        fields: Sequence[tuple[str, Any]] = self._rb.fielddefs[name][1]
+        fields: Sequence[tuple[str, Any]] = self._definitions[name][1]
         return fields
 
     def _struct_fields(self, name: str) -> Sequence[hashing.FieldSpec]:
         """Return the members of a message, service or action type, for hashing."""
         if name in self._composites:
             return self._composites[name]
-        if name not in self._rb.fielddefs:
-            raise DefinitionError(f"type {name!r} refers to an unknown type")
-        return self._rb.fielddefs[name][1]
+        if name not in self._definitions:
+            raise DefinitionError(f"no definition of type {name!r}")
+        return self._raw_fields(name)
 
     def _compute_hash(self, name: str) -> str:
         """Return the RIHS01 hash of ``name``."""
@@ -322,13 +337,14 @@ class TypeStore:
         """
         return tuple(
             (fname, desc)
-            for fname, desc in self._rb.fielddefs[self._message_name(name)][1]
+            for fname, desc in self._raw_fields(self._message_name(name))
             if fname != hashing.EMPTY_MEMBER[0]
         )
 
     def constants(self, name: str) -> dict[str, Any]:
         """Return the constants a message type defines, ``{NAME: value}``."""
-        return {cname: value for cname, _, value in self._rb.fielddefs[self._message_name(name)][0]}
+        consts = self._definitions[self._message_name(name)][0]
+        return {cname: value for cname, _, value in consts}
 
     def service(self, name: str) -> ServiceType:
         """Return the descriptor of a service type (``pkg/srv/X`` or an action's part)."""
@@ -359,13 +375,13 @@ class TypeStore:
 
     def _nested_exists(self, name: str) -> bool:
         """Tell whether a nested type a definition names is known."""
-        return name in self._rb.fielddefs
+        return name in self._definitions
 
     def _definition_text(self, name: str) -> str:
         """Return the source text of a type, or text written from its fields when none exists."""
         if name in self._texts:
             return self._texts[name]
-        consts, fields = self._rb.fielddefs[name]
+        consts, fields = self._definitions[name]
         package = split_name(name).package
         lines = [f"{ctype} {cname}={_literal(value)}" for cname, ctype, value in consts]
         defaults = self._defaults.get(name, {})
@@ -562,6 +578,24 @@ def _convert_array(desc: Any, value: Any) -> Any:
     if desc[0] == Nodetype.SEQUENCE and size and len(array) > size:
         raise ValueError(f"expected at most {size} values, got {len(array)}")
     return array
+
+
+_BYTE = (Nodetype.BASE, ("byte", 0))
+_UINT8 = (Nodetype.BASE, ("uint8", 0))
+
+
+def _is_byte(desc: Any) -> bool:
+    """Tell whether a field is a byte or an array or sequence of bytes."""
+    if desc[0] in (Nodetype.ARRAY, Nodetype.SEQUENCE):
+        return bool(desc[1][0] == _BYTE)
+    return bool(desc == _BYTE)
+
+
+def _unsigned(desc: Any) -> Any:
+    """Return a byte field descriptor with uint8 in place of byte."""
+    if desc[0] in (Nodetype.ARRAY, Nodetype.SEQUENCE):
+        return (desc[0], (_UINT8, desc[1][1]))
+    return _UINT8
 
 
 def _written_default(desc: Any, value: Any) -> Any:

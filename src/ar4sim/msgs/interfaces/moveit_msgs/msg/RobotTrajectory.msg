@@ -1,0 +1,4 @@
+# A trajectory over single-DOF and multi-DOF joints.
+
+trajectory_msgs/JointTrajectory joint_trajectory
+trajectory_msgs/MultiDOFJointTrajectory multi_dof_joint_trajectory

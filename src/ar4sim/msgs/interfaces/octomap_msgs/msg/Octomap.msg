@@ -1,0 +1,7 @@
+# An octree map, serialized (binary: free/occupied only; otherwise full occupancy).
+
+std_msgs/Header header
+bool binary
+string id
+float64 resolution
+int8[] data
