@@ -132,5 +132,8 @@ class DeclareLaunchArgument(Action):
             context.launch_configurations[self.__name] = perform_substitutions(
                 context, self.__default
             )
-        self.check_value(str(context.launch_configurations[self.__name]))
+        value = str(context.launch_configurations[self.__name])
+        self.check_value(value)
+        if context.runtime is not None:
+            context.runtime.logger.debug(f"launch argument {self.__name} = '{value}'")
         return None

@@ -286,8 +286,8 @@ class ExecuteProcess(Action):
                     runtime.mark_started()
                     first = False
                 runtime.log("INFO", name, f"process started with pid [{runner.pid}]")
-                if self.__log_cmd:
-                    runtime.log("INFO", name, f"cmd: {shlex.join(cmd)}")
+                # The full command line always goes to launch.log; to the screen when asked.
+                runtime.log("INFO" if self.__log_cmd else "DEBUG", name, f"cmd: {shlex.join(cmd)}")
                 context.emit_event_sync(ProcessStarted(**self._event_fields()))
                 code = await runner.wait()
                 if code == 0:

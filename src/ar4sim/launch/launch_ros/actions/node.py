@@ -318,7 +318,10 @@ class Node(ExecuteProcess):
         entry = getattr(self, "_entry", None)
         runtime = context.runtime
         if entry is None or runtime is None or runtime.options.processes:
+            if runtime is not None:
+                runtime.log("DEBUG", self.process_name or "", "runs as an OS process")
             return super().make_runner(context, cmd, cwd, env)
+        runtime.log("DEBUG", self.process_name or "", f"runs embedded: {entry.target}")
         from ar4sim.launch.execution.embedded_node import EmbeddedNode
         from ar4sim.nodes.registry import RunContext
 
