@@ -23,6 +23,8 @@ VERBS: tuple[str, ...] = (
     "control",
     "interface",
     "pkg",
+    "snapshot",
+    "record_video",
     "demo",
 )
 

@@ -1,0 +1,55 @@
+"""A world server with two AR4 arms and its scene service, as a process of its own.
+
+Run as a script: prints `ready` once serving, moves the left arm's joint_1 to 1.0 rad when a
+line `turn` arrives on stdin, and stops at end of input.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+
+from ar4sim.description.xacro import process_xacro
+from ar4sim.graph import Context, MultiThreadedExecutor
+from ar4sim.packages.index import get_package_share_directory
+from ar4sim.sim.pose import Pose
+from ar4sim.sim.scene_service import serve_scene
+from ar4sim.sim.world import World
+from ar4sim.sim.world_server import WorldServer
+
+
+def main() -> None:
+    share = get_package_share_directory
+    urdf = process_xacro(share("annin_ar4_description") / "urdf" / "ar_gazebo.urdf.xacro",
+                         {"ar_model": "mk3", "namespace": "/left",
+                          "simulation_controllers": "controllers.yaml"})
+    world = World.from_file(share("annin_ar4_gazebo") / "worlds" / "empty.world", environ={})
+    # Without controllers the arms hold still only in the world's zero gravity: enough here.
+    world.spawn_urdf("/left_arm", urdf, Pose((-0.5, 0.0, 0.0)))
+    world.spawn_urdf("/right_arm", urdf, Pose((0.5, 0.0, 0.0)))
+    context = Context()
+    server = WorldServer(context, world)
+    serve_scene(server.node, world)
+    executor = MultiThreadedExecutor(num_threads=2)
+    executor.add_node(server.node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    server.start(paused=True)
+    print("ready", flush=True)
+    for line in sys.stdin:
+        if line.strip() == "turn":
+            import mujoco
+
+            with world.lock:
+                joint = mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_JOINT,
+                                          "left_arm/joint_1")
+                world.data.qpos[world.model.jnt_qposadr[joint]] = 1.0
+                mujoco.mj_forward(world.model, world.data)
+            print("turned", flush=True)
+    server.close()
+    executor.shutdown()
+    context.close()
+
+
+if __name__ == "__main__":
+    main()
