@@ -80,11 +80,16 @@ class GraphView:
         """Return the liveliness key this view watches."""
         return f"{PREFIX}/{self.domain_id}/**"
 
-    def start(self, session: Any) -> None:
-        """Watch the domain's tokens, present ones included."""
+    def start(self, session: Any, initial_timeout_s: float = 1.0) -> None:
+        """Watch the domain's tokens, and read the present ones before returning (as rmw does)."""
         self._subscriber = session.liveliness().declare_subscriber(
             self.key_expr, self._on_sample, history=True
         )
+        # The subscriber's history arrives asynchronously; a query returns once all have
+        # answered, so the graph is complete when the Context is.
+        for reply in session.liveliness().get(self.key_expr, timeout=initial_timeout_s):
+            if reply.ok is not None:
+                self._on_sample(reply.ok)
 
     def stop(self) -> None:
         """Stop watching."""
