@@ -126,6 +126,9 @@ def test_pubsub_across_two_processes_and_introspection(ctx: Context, peer) -> No
     ack = node.create_publisher("std_msgs/msg/String", "/xack", 10)
     child = peer(CHILD_TALKER)
     zid = child.wait_line("ready").split()[1]
+    with Context(router_endpoint=ctx.settings.router_endpoint) as fresh:
+        # A new Context knows the graph as soon as it exists, other processes included.
+        assert "/remote_talker" in fresh.graph.node_names()
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     assert spin_until(executor, lambda: len(got) >= 3, 10.0), "no message from the other process"
