@@ -149,6 +149,7 @@ def test_fill_message_reads_ros2_pub_syntax(store: TypeStore) -> None:
     assert fill_message(store, "std_msgs/msg/String", None).data == ""
     # ros2 topic pub turns a number given for a string into text.
     assert fill_message(store, "std_msgs/msg/String", "{data: 5}").data == "5"
+    assert fill_message(store, "std_msgs/msg/Int32", "{data: 3.0}").data == 3
     # YAML 1.1 would read these as strings.
     assert fill_message(store, "std_msgs/msg/Float64", "{data: 1e-3}").data == 0.001
     assert fill_message(store, "std_msgs/msg/Float64", "{data: -2E+2}").data == -200.0

@@ -62,6 +62,9 @@ def base_value(value: Any, base: str, bound: int, path: str, owner: str) -> Any:
         return number
     if base in ("byte", "char") and isinstance(value, str | bytes) and len(value) == 1:
         value = ord(value)
+    if isinstance(value, float) and value.is_integer():
+        # 3.0 for an integer field is plainly 3; 3.5 is refused below rather than cut.
+        value = int(value)
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise FieldError(path, owner, f"expected {base} (an integer), got {describe(value)}")
     low, high = INT_RANGES[base]
