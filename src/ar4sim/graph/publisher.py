@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import collections
 import itertools
-import threading
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph import attachment
@@ -84,7 +83,6 @@ class Publisher:
             )
             self._remote_matched = self._zpub.matching_status.matching
             self._matching_listener = self._zpub.declare_matching_listener(self._on_matching)
-        self._lock = threading.Lock()
         self._local = ctx._bus.add_publisher(self)
         self._destroyed = False
         self.publish_count = 0

@@ -8,7 +8,6 @@ the same queue. A malformed sample or one of another type is dropped and counted
 from __future__ import annotations
 
 import collections
-import threading
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -59,7 +58,6 @@ class Subscription:
         self.key = data_key(ctx.domain_id, topic_name, self._dds_type, self._hash)
         self._type_suffix = f"/{self._dds_type}/{self._hash}"
         self._queue: collections.deque[Any] = collections.deque(maxlen=self.qos.queue_limit)
-        self._lock = threading.Lock()
         self.received_count = 0
         self.dropped_malformed = 0
         self.dropped_type_mismatch = 0
