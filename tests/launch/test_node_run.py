@@ -126,3 +126,24 @@ def test_sigint_stops_every_node_with_exit_code_0(tmp_path: Path) -> None:
     assert "sending signal 'SIGINT'" in rest
     with pytest.raises(ProcessLookupError):
         os.kill(sleeper_pid, 0)
+
+
+def test_unregistered_executable_runs_from_the_package_lib_folder(
+    run_launch: Runner, tmp_path: Path
+) -> None:
+    from ar4sim.launch.actions import SetEnvironmentVariable
+
+    prefix = tmp_path / "prefix"
+    (prefix / "share" / "ament_index" / "resource_index" / "packages").mkdir(parents=True)
+    (prefix / "share" / "ament_index" / "resource_index" / "packages" / "mypkg").touch()
+    (prefix / "share" / "mypkg").mkdir()
+    script = prefix / "lib" / "mypkg" / "hello"
+    script.parent.mkdir(parents=True)
+    script.write_text('#!/bin/sh\necho "hello $*"\n')
+    script.chmod(0o755)
+    code, out = run_launch(
+        SetEnvironmentVariable("AMENT_PREFIX_PATH", str(prefix)),
+        Node(package="mypkg", executable="hello", name="h", output="screen"),
+    )
+    assert code == 0, out
+    assert "[hello-1] hello --ros-args -r __node:=h" in out

@@ -192,7 +192,9 @@ class LaunchService:
             return
         self._ready_announced = True
         elapsed = time.monotonic() - self._started_at
-        runtime.logger.info(f"ready: {runtime.started} started in {elapsed:.2f} s")
+        failed = runtime.failed_to_start
+        note = f" ({failed} failed to start)" if failed else ""
+        runtime.logger.info(f"ready: {runtime.started} started in {elapsed:.2f} s{note}")
 
     def _install_signal_handlers(self, loop: asyncio.AbstractEventLoop) -> list[int]:
         installed: list[int] = []

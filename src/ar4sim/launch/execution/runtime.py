@@ -61,6 +61,7 @@ class LaunchRuntime:
         self._counter = 0
         self._unstarted = 0
         self._started = 0
+        self._failed = 0
         self._graph: Context | None = None
         self._shutdown_callbacks: list[Callable[[], None]] = []
         self.stdout_router = ThreadRoutedStream(sys.stdout)
@@ -103,11 +104,18 @@ class LaunchRuntime:
             self._unstarted -= 1
             if ok:
                 self._started += 1
+            else:
+                self._failed += 1
 
     @property
     def unstarted(self) -> int:
         """Return how many expected starts have not happened yet."""
         return self._unstarted
+
+    @property
+    def failed_to_start(self) -> int:
+        """Return how many processes and nodes could not be started."""
+        return self._failed
 
     @property
     def started(self) -> int:
