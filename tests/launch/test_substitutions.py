@@ -141,3 +141,10 @@ def test_user_subclass_of_substitution(context: LaunchContext) -> None:
             return self.inner.perform(context).upper()
 
     assert Upper(LaunchConfiguration("ar_model")).perform(context) == "MK3"
+
+
+def test_command_finds_programs_beside_the_interpreter() -> None:
+    # As in an unactivated virtual environment: its scripts are not on PATH.
+    ctx = LaunchContext(environment={"PATH": "/nonexistent"})
+    name = os.path.basename(sys.executable)
+    assert Command(f"{name} -c 'print(7)'").perform(ctx) == "7\n"

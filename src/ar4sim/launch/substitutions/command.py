@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import os
 import shlex
+import shutil
 import subprocess
+import sys
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -68,6 +71,7 @@ class Command(Substitution):
             raise SubstitutionFailure(f"cannot split command line {line!r}: {exc}") from exc
         if not argv:
             raise SubstitutionFailure("Command substitution got an empty command line")
+        argv[0] = _resolve_program(argv[0], context.environment.get("PATH", ""))
         try:
             done = subprocess.run(
                 argv,
@@ -101,3 +105,17 @@ class Command(Substitution):
             if on_stderr == "capture":
                 return done.stdout + done.stderr
         return done.stdout
+
+
+def _resolve_program(program: str, path: str) -> str:
+    """Return `program` found on `path`, else beside the running interpreter, else as given.
+
+    A virtual environment that is not activated has its console scripts (xacro) beside its
+    Python but not on PATH; a launch file that runs `xacro` by name should still find it.
+    """
+    if os.sep in program:
+        return program
+    found = shutil.which(program, path=path) or shutil.which(
+        program, path=os.path.dirname(sys.executable)
+    )
+    return found or program
