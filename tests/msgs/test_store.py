@@ -481,6 +481,9 @@ def test_schema_text_layout(store: TypeStore) -> None:
 
 # Hashes compiled into Jazzy-era generated C headers (rosidl_generator_c type hash constants).
 BUILT_HASHES = {
+    "type_description_interfaces/srv/GetTypeDescription": (
+        "RIHS01_69b9c19c1021405984cc60dbbb1edceb147a6538b411d812ba6afabeed962cd5"
+    ),
     "moveit_msgs/msg/RobotState": (
         "RIHS01_7c516dc15713e545cb2836c5ca745fbdcfcc10de4855a41c83e6b4bf1afc3f83"
     ),
@@ -604,3 +607,33 @@ BUILT_HASHES = {
 @pytest.mark.parametrize("name", sorted(BUILT_HASHES))
 def test_type_hash_matches_generated_code(store: TypeStore, name: str) -> None:
     assert store.type_hash(name) == BUILT_HASHES[name]
+
+
+def test_type_description_is_what_was_hashed(store: TypeStore) -> None:
+    from ar4sim.msgs import to_dict
+    from ar4sim.msgs.hashing import rihs01
+
+    for name in (
+        "example_interfaces/action/Fibonacci_SendGoal",
+        "control_msgs/action/FollowJointTrajectory",
+        "geometry_msgs/msg/PoseStamped",
+    ):
+        data = to_dict(store.type_description(name))
+        for item in [data["type_description"], *data["referenced_type_descriptions"]]:
+            for field in item["fields"]:
+                field.pop("default_value")
+        assert rihs01(data) == store.type_hash(name)
+    request = store.type_description("type_description_interfaces/srv/GetTypeDescription_Request")
+    defaults = {f.name: f.default_value for f in request.type_description.fields}
+    assert defaults == {"type_name": "", "type_hash": "", "include_type_sources": "True"}
+
+
+def test_type_sources_follow_rosidl_encodings(store: TypeStore) -> None:
+    sources = {s.type_name: s for s in store.type_sources("example_interfaces/action/Fibonacci")}
+    top = sources["example_interfaces/action/Fibonacci"]
+    assert top.encoding == "action" and "int32 order" in top.raw_file_contents
+    for derived in ("Fibonacci_Goal", "Fibonacci_SendGoal", "Fibonacci_SendGoal_Request"):
+        item = sources[f"example_interfaces/action/{derived}"]
+        assert (item.encoding, item.raw_file_contents) == ("implicit", "")
+    assert sources["unique_identifier_msgs/msg/UUID"].encoding == "msg"
+    assert sources["unique_identifier_msgs/msg/UUID"].raw_file_contents == "uint8[16] uuid\n"

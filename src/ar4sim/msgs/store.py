@@ -311,6 +311,74 @@ class TypeStore:
         except KeyError:
             raise self._unknown(name) from None
 
+    def type_description(self, name: str) -> Any:
+        """Return the ``type_description_interfaces/msg/TypeDescription`` of a type.
+
+        It is what a node's ``~/get_type_description`` service answers: the type and every
+        type it uses, as hashed, with the default values the definitions write.
+        """
+        self.kind(name)
+        description = hashing.type_description(name, self._struct_fields)
+        return self.new(
+            "type_description_interfaces/msg/TypeDescription",
+            type_description=self._individual(description["type_description"]),
+            referenced_type_descriptions=[
+                self._individual(d) for d in description["referenced_type_descriptions"]
+            ],
+        )
+
+    def _individual(self, description: Mapping[str, Any]) -> Any:
+        """Return an IndividualTypeDescription message from its hashed mapping."""
+        type_name = description["type_name"]
+        defaults = self._defaults.get(type_name, {})
+        descs = dict(self._struct_fields(type_name))
+        fields = []
+        for item in description["fields"]:
+            default = ""
+            if item["name"] in defaults:
+                default = str(_written_default(descs[item["name"]], defaults[item["name"]]))
+            fields.append(
+                self.new(
+                    "type_description_interfaces/msg/Field",
+                    name=item["name"],
+                    type=self.new("type_description_interfaces/msg/FieldType", **item["type"]),
+                    default_value=default,
+                )
+            )
+        return self.new(
+            "type_description_interfaces/msg/IndividualTypeDescription",
+            type_name=type_name,
+            fields=fields,
+        )
+
+    def type_sources(self, name: str) -> list[Any]:
+        """Return the ``TypeSource`` messages of a type and every type it uses.
+
+        Types made from a service or action have encoding ``implicit`` and no text, as rosidl
+        has them; types of the rosbags store carry text written from their fields.
+        """
+        self.kind(name)
+        description = hashing.type_description(name, self._struct_fields)
+        names = [name] + [d["type_name"] for d in description["referenced_type_descriptions"]]
+        sources = []
+        for type_name in names:
+            kind = self._kinds[type_name]
+            if split_name(type_name).kind != kind:
+                encoding, text = "implicit", ""
+            elif type_name in self._texts:
+                encoding, text = kind, self._texts[type_name]
+            else:
+                encoding, text = "msg", self._definition_text(type_name)
+            sources.append(
+                self.new(
+                    "type_description_interfaces/msg/TypeSource",
+                    type_name=type_name,
+                    encoding=encoding,
+                    raw_file_contents=text,
+                )
+            )
+        return sources
+
     # -- types ------------------------------------------------------------------------------
 
     def _message_name(self, name: str) -> str:
