@@ -168,3 +168,28 @@ def test_error_in_an_action_fails_the_launch(run_launch: Runner) -> None:
     code, out = run_launch(LogInfo(msg=LaunchConfiguration("missing")), LogInfo(msg="after"))
     assert code == 1
     assert "'missing' does not exist" in out
+
+
+def test_append_and_unset_environment_and_unset_configuration(run_launch: Runner) -> None:
+    import os
+
+    from ar4sim.launch.actions import (
+        AppendEnvironmentVariable,
+        UnsetEnvironmentVariable,
+        UnsetLaunchConfiguration,
+    )
+
+    code, out = run_launch(
+        SetEnvironmentVariable("AR4SIM_PATHS", "a"),
+        AppendEnvironmentVariable("AR4SIM_PATHS", "b"),
+        AppendEnvironmentVariable("AR4SIM_PATHS", "z", prepend=True),
+        LogInfo(msg=["paths=", EnvironmentVariable("AR4SIM_PATHS")]),
+        UnsetEnvironmentVariable("AR4SIM_PATHS"),
+        LogInfo(msg=["after=", EnvironmentVariable("AR4SIM_PATHS", default_value="gone")]),
+        SetLaunchConfiguration("c", "1"),
+        UnsetLaunchConfiguration("c"),
+        log_config("c"),
+    )
+    assert code == 0, out
+    assert f"paths=z{os.pathsep}a{os.pathsep}b" in out and "after=gone" in out
+    assert "c=<unset>" in out

@@ -1,5 +1,6 @@
 """The actions of ROS 2 launch, one class per module."""
 
+from ar4sim.launch.actions.append_environment_variable import AppendEnvironmentVariable
 from ar4sim.launch.actions.declare_launch_argument import DeclareLaunchArgument
 from ar4sim.launch.actions.emit_event import EmitEvent
 from ar4sim.launch.actions.execute_process import ExecuteProcess
@@ -17,8 +18,11 @@ from ar4sim.launch.actions.set_environment_variable import SetEnvironmentVariabl
 from ar4sim.launch.actions.set_launch_configuration import SetLaunchConfiguration
 from ar4sim.launch.actions.shutdown_action import Shutdown
 from ar4sim.launch.actions.timer_action import TimerAction
+from ar4sim.launch.actions.unset_environment_variable import UnsetEnvironmentVariable
+from ar4sim.launch.actions.unset_launch_configuration import UnsetLaunchConfiguration
 
 __all__ = [
+    "AppendEnvironmentVariable",
     "DeclareLaunchArgument",
     "EmitEvent",
     "ExecuteProcess",
@@ -36,4 +40,6 @@ __all__ = [
     "SetLaunchConfiguration",
     "Shutdown",
     "TimerAction",
+    "UnsetEnvironmentVariable",
+    "UnsetLaunchConfiguration",
 ]

@@ -42,13 +42,11 @@ class ThreadRoutedStream(io.TextIOBase):
     def write(self, text: str) -> int:
         """Write `text`: to the thread's handler line by line, or to the fallback stream."""
         ident = threading.get_ident()
+        lines: list[str] = []
         with self._lock:
             handler = self._handlers.get(ident)
-            if handler is None:
-                pass
-            else:
-                buffered = self._partial.get(ident, "") + text
-                *lines, rest = buffered.split("\n")
+            if handler is not None:
+                *lines, rest = (self._partial.get(ident, "") + text).split("\n")
                 self._partial[ident] = rest
         if handler is None:
             return self._fallback.write(text)
@@ -59,6 +57,15 @@ class ThreadRoutedStream(io.TextIOBase):
     def flush(self) -> None:
         """Flush the fallback stream."""
         self._fallback.flush()
+
+    def fileno(self) -> int:
+        """Return the fallback stream's descriptor (writes through it are not routed)."""
+        return self._fallback.fileno()
+
+    @property
+    def buffer(self) -> object:
+        """Return the fallback stream's byte buffer (bytes written there are not routed)."""
+        return getattr(self._fallback, "buffer", None)
 
     def isatty(self) -> bool:
         """Return False: node output is prefixed, never a terminal of its own."""

@@ -181,6 +181,11 @@ class Node(ExecuteProcess):
             parts.append(f"args={{{args}}}")
         elif self.__arguments:
             parts.append(f"arguments=[{', '.join(_describe(a) for a in self.__arguments)}]")
+        if self.__parameters:
+            parts.append(f"parameters=[{', '.join(_describe_value(p) for p in self.__parameters)}]")
+        if self.__remappings:
+            remaps = ", ".join(f"({_describe(a)}, {_describe(b)})" for a, b in self.__remappings)
+            parts.append(f"remappings=[{remaps}]")
         return f"Node({', '.join(parts)})"
 
     # -- running -----------------------------------------------------------------------------
@@ -346,6 +351,23 @@ class Node(ExecuteProcess):
 
 def _describe(subs: list[Any] | None) -> str:
     return "None" if subs is None else describe_substitutions(subs)
+
+
+def _describe_value(value: Any) -> str:
+    """Describe a parameter entry without evaluating it."""
+    from ar4sim.launch.substitution import Substitution
+
+    if isinstance(value, Mapping):
+        inner = ", ".join(f"{_describe_value(k)}: {_describe_value(v)}" for k, v in value.items())
+        return f"{{{inner}}}"
+    if isinstance(value, Substitution):
+        return value.describe()
+    if isinstance(value, list | tuple) and any(isinstance(v, Substitution) for v in value):
+        return describe_substitutions(normalize_to_list_of_substitutions(value))
+    if isinstance(value, list | tuple):
+        return f"[{', '.join(_describe_value(v) for v in value)}]"
+    describe = getattr(value, "describe", None)
+    return describe() if callable(describe) else repr(value)
 
 
 def _plain(subs: list[Any] | None) -> str | None:
