@@ -156,16 +156,31 @@ def test_wrong_lengths_and_bad_text_are_refused(store: TypeStore) -> None:
         )
 
 
-@settings(max_examples=300, deadline=None)
-@given(payload=st.binary(max_size=96))
-def test_garbage_never_escapes_as_another_error(payload: bytes) -> None:
-    for name in ("sensor_msgs/msg/JointState", "control_msgs/action/FollowJointTrajectory_Goal"):
-        for data in (payload, b"\x00\x01\x00\x00" + payload):
-            try:
-                msg = STORE.deserialize(data, name)
-            except DeserializationError:
-                continue
-            assert msg.__msgtype__ == name
+@settings(max_examples=400, deadline=None)
+@given(
+    name=st.sampled_from(["sensor_msgs/msg/JointState", *CONTROL_TYPES, *PLANNING_TYPES]),
+    payload=st.binary(max_size=96),
+)
+def test_garbage_never_escapes_as_another_error(name: str, payload: bytes) -> None:
+    for data in (payload, b"\x00\x01\x00\x00" + payload, b"\x00\x00\x00\x00" + payload):
+        try:
+            msg = STORE.deserialize(data, name)
+        except DeserializationError:
+            continue
+        assert msg.__msgtype__ == name
+
+
+@settings(max_examples=100, deadline=None)
+@given(name=st.sampled_from(CONTROL_TYPES), cut=st.integers(0, 10_000), flip=st.integers(0, 255))
+def test_damaged_real_payloads_never_escape(name: str, cut: int, flip: int) -> None:
+    raw = bytearray(STORE.serialize(filled(STORE, name), name))
+    index = 4 + cut % max(1, len(raw) - 4)
+    if index < len(raw):
+        raw[index] ^= flip
+    try:
+        STORE.deserialize(bytes(raw), name)
+    except DeserializationError:
+        pass
 
 
 def test_deserialize_unknown_or_non_message_types(store: TypeStore) -> None:
@@ -219,3 +234,12 @@ def test_bytes_are_unsigned_as_in_ros2(store: TypeStore) -> None:
     assert back.byte_array_value.tolist() == [200, 0, 255]
     # The hash still sees byte (octet), not uint8.
     assert store.fields(name) == (("data", (1, ("byte", 0))),)
+
+
+def test_every_message_type_builds_and_round_trips(store: TypeStore) -> None:
+    names = store.names("msg", derived=True)
+    assert len(names) > 400
+    for name in names:
+        for msg in (store.new(name), filled(store, name)):
+            back = store.deserialize(store.serialize(msg, name), name)
+            assert to_dict(back) == to_dict(msg), name

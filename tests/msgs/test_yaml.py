@@ -248,3 +248,51 @@ def test_bytes_print_as_characters_like_rclpy(store: TypeStore) -> None:
     assert fill_message(store, "std_msgs/msg/Byte", "{data: A}").data == 65
     with pytest.raises(FieldError, match=r"256 is out of range for byte \[0, 255\]"):
         fill_message(store, "std_msgs/msg/Byte", "{data: 256}")
+
+
+JSON_LIKE = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers()
+    | st.floats()
+    | st.text(max_size=5)
+    | st.binary(max_size=3),
+    lambda children: (
+        st.lists(children, max_size=3)
+        | st.dictionaries(st.sampled_from(["x", "data", "header", "name", "points", "a"]), children)
+    ),
+    max_leaves=12,
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    name=st.sampled_from(
+        [
+            "std_msgs/msg/String",
+            "geometry_msgs/msg/Pose",
+            "sensor_msgs/msg/JointState",
+            "trajectory_msgs/msg/JointTrajectory",
+            "service_msgs/msg/ServiceEventInfo",
+        ]
+    ),
+    values=JSON_LIKE,
+)
+def test_any_values_give_a_message_or_a_field_error(name: str, values: object) -> None:
+    store = default_store()
+    try:
+        msg = fill_message(store, name, values)  # type: ignore[arg-type]
+    except FieldError:
+        return
+    # What was accepted must also go on the wire.
+    store.serialize(msg, name)
+
+
+@settings(max_examples=200, deadline=None)
+@given(text=st.text(max_size=40))
+def test_any_text_gives_a_message_or_a_field_error(text: str) -> None:
+    store = default_store()
+    try:
+        fill_message(store, "geometry_msgs/msg/Point", text)
+    except FieldError:
+        pass
