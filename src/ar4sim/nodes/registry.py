@@ -32,12 +32,15 @@ class RunContext:
     `argv` holds its arguments, `--ros-args …` included, as `ros2 run` passes them; `named_args`
     the `<arg name= value=>` children of an XML `<node>` (the seed's dialect), already validated
     against `Executable.named_args`. The executable spins until `shutdown` is set, then returns.
+    It may set `ready` once it is up; a launch counts an embedded node as started when it does
+    (or after a short moment without it).
     """
 
     argv: list[str]
     graph: Context
     shutdown: threading.Event = field(default_factory=threading.Event)
     named_args: dict[str, str] = field(default_factory=dict)
+    ready: threading.Event = field(default_factory=threading.Event)
 
 
 Main = Callable[[RunContext], int]

@@ -82,10 +82,9 @@ class EmbeddedNode:
         thread.start()
         while not self._entered.is_set() and not self._done.done():
             await asyncio.sleep(0.001)
-        ready = getattr(self.run_context, "ready", None)
         waited = 0.0
         while waited < STARTED_AFTER_S and not self._done.done():
-            if ready is not None and ready.is_set():
+            if self.run_context.ready.is_set():
                 break
             await asyncio.sleep(0.005)
             waited += 0.005

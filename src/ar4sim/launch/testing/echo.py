@@ -18,8 +18,6 @@ def main(run: RunContext) -> int:
     print("echo " + json.dumps({"argv": run.argv, "named": run.named_args}), flush=True)
     if "--exit" in run.argv:
         return int(run.argv[run.argv.index("--exit") + 1])
-    ready = getattr(run, "ready", None)
-    if ready is not None:
-        ready.set()
+    run.ready.set()
     run.shutdown.wait()
     return 0

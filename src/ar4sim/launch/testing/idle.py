@@ -10,8 +10,6 @@ if TYPE_CHECKING:
 
 def main(run: RunContext) -> int:
     """Wait until the run is asked to stop."""
-    ready = getattr(run, "ready", None)
-    if ready is not None:
-        ready.set()
+    run.ready.set()
     run.shutdown.wait()
     return 0
