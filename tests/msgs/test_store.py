@@ -637,3 +637,18 @@ def test_type_sources_follow_rosidl_encodings(store: TypeStore) -> None:
         assert (item.encoding, item.raw_file_contents) == ("implicit", "")
     assert sources["unique_identifier_msgs/msg/UUID"].encoding == "msg"
     assert sources["unique_identifier_msgs/msg/UUID"].raw_file_contents == "uint8[16] uuid\n"
+
+
+def test_hashes_agree_with_rosbags_except_where_char_is_involved(store: TypeStore) -> None:
+    from rosbags.typesys import Stores, get_typestore
+
+    reference = get_typestore(Stores.ROS2_JAZZY)
+    differ = {n for n in reference.fielddefs if reference.hash_rihs01(n) != store.type_hash(n)}
+    # rosbags hashes a .msg char as CHAR; ROS hashes it as uint8 (rosidl_adapter maps it so).
+    assert differ == {
+        "rmw_dds_common/msg/Gid",
+        "rmw_dds_common/msg/NodeEntitiesInfo",
+        "rmw_dds_common/msg/ParticipantEntitiesInfo",
+        "service_msgs/msg/ServiceEventInfo",
+        "std_msgs/msg/Char",
+    }
