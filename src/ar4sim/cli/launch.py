@@ -14,12 +14,14 @@ import traceback
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ar4sim.cli._graph import CliError
+
 if TYPE_CHECKING:
     from ar4sim.launch.actions.declare_launch_argument import DeclareLaunchArgument
     from ar4sim.launch.launch_description import LaunchDescription
 
 
-class LaunchCommandError(Exception):
+class LaunchCommandError(CliError):
     """Bad input to `ar4sim launch`: the message says what and how to fix it."""
 
 

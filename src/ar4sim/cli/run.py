@@ -13,8 +13,10 @@ import signal
 import sys
 from types import FrameType
 
+from ar4sim.cli._graph import CliError
 
-class RunCommandError(Exception):
+
+class RunCommandError(CliError):
     """Bad input to `ar4sim run`: the message says what and how to fix it."""
 
 
