@@ -201,7 +201,14 @@ def test_serialize_repairs_lists_and_reports_bad_values(store: TypeStore) -> Non
         store.serialize(msg, name)
     msg.position = np.zeros(1)
     msg.name = [3]
-    with pytest.raises(SerializationError, match="JointState"):
+    with pytest.raises(SerializationError, match=r"field 'name\[0\]' of sensor_msgs.*got int 3"):
+        store.serialize(msg, name)
+    msg.name = ["a"]
+    msg.header.stamp.sec = "soon"
+    with pytest.raises(SerializationError, match=r"field 'header.stamp.sec' of builtin_interfaces"):
+        store.serialize(msg, name)
+    msg.header.stamp.sec = 2**40
+    with pytest.raises(SerializationError, match=r"out of range for int32"):
         store.serialize(msg, name)
 
 

@@ -37,6 +37,7 @@ from .errors import (
 )
 from .interface_text import render_definition, render_schema
 from .names import KINDS, dds_type_name, split_name
+from .values import base_value
 
 #: numpy dtype of each numeric base type, used for arrays and sequences.
 NUMPY_DTYPES: Mapping[str, Any] = {
@@ -560,7 +561,38 @@ class TypeStore:
         try:
             return bytes(self._rb.serialize_cdr(repaired, name, little_endian=True))
         except Exception as exc:  # noqa: BLE001
-            raise SerializationError(f"cannot serialise {name}: {exc}") from failure
+            problem = self._first_bad_value(repaired, name, "")
+            detail = str(problem) if problem is not None else f"{name}: {exc}"
+            raise SerializationError(f"cannot serialise {detail}") from failure
+
+    def _first_bad_value(self, msg: Any, name: str, path: str) -> FieldError | None:
+        """Return the error of the first field whose value does not fit its type, if any."""
+        for fname, desc in self._raw_fields(name):
+            where = f"{path}.{fname}" if path else fname
+            value = getattr(msg, normalize_fieldname(fname))
+            node = desc[0]
+            try:
+                if node == Nodetype.BASE:
+                    base_value(value, desc[1][0], desc[1][1], where, name, lenient=False)
+                    continue
+                if node == Nodetype.NAME:
+                    problem = self._first_bad_value(value, desc[1], where)
+                    if problem is not None:
+                        return problem
+                    continue
+                (inner_node, inner), _ = desc[1]
+                for i, item in enumerate(value):
+                    if inner_node == Nodetype.NAME:
+                        problem = self._first_bad_value(item, inner, f"{where}[{i}]")
+                        if problem is not None:
+                            return problem
+                    else:
+                        base_value(item, inner[0], inner[1], f"{where}[{i}]", name, lenient=False)
+            except FieldError as exc:
+                return exc
+            except (AttributeError, TypeError) as exc:
+                return FieldError(where, name, f"cannot be read: {exc}")
+        return None
 
     def _repaired(self, msg: Any, name: str, path: str) -> Any:
         """Return a copy of ``msg`` with list values of numeric arrays turned into numpy."""

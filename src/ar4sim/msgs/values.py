@@ -34,10 +34,17 @@ def describe(value: Any) -> str:
     return f"{type(value).__name__} {text}"
 
 
-def base_value(value: Any, base: str, bound: int, path: str, owner: str) -> Any:
-    """Return ``value`` checked and converted for a field of base type ``base``."""
+def base_value(
+    value: Any, base: str, bound: int, path: str, owner: str, *, lenient: bool = True
+) -> Any:
+    """Return ``value`` checked and converted for a field of base type ``base``.
+
+    ``lenient`` also takes what ``ros2 topic pub`` takes from text: a number for a string,
+    ``1e-3`` written as text for a float, a whole float for an integer, a character for a byte.
+    Without it, only values already of the field's Python type pass.
+    """
     if base in ("string", "wstring"):
-        if isinstance(value, int | float) and not isinstance(value, bool):
+        if lenient and isinstance(value, int | float) and not isinstance(value, bool):
             # ros2 topic pub turns a number given for a string into its text.
             value = str(value)
         if not isinstance(value, str):
@@ -50,7 +57,7 @@ def base_value(value: Any, base: str, bound: int, path: str, owner: str) -> Any:
             raise FieldError(path, owner, f"expected bool (true or false), got {describe(value)}")
         return bool(value)
     if base.startswith("float"):
-        if isinstance(value, str) and _EXPONENT_FLOAT.match(value):
+        if lenient and isinstance(value, str) and _EXPONENT_FLOAT.match(value):
             # YAML 1.1 (PyYAML) wants a dot in a float and reads 1e-3 as text; YAML 1.2 and
             # ros2 topic pub take it as a number.
             value = float(value)
@@ -60,9 +67,9 @@ def base_value(value: Any, base: str, bound: int, path: str, owner: str) -> Any:
         if base == "float32" and math.isfinite(number) and abs(number) > _FLOAT32_MAX:
             raise FieldError(path, owner, f"{number} is out of range for float32")
         return number
-    if base in ("byte", "char") and isinstance(value, str | bytes) and len(value) == 1:
+    if lenient and base in ("byte", "char") and isinstance(value, str | bytes) and len(value) == 1:
         value = ord(value)
-    if isinstance(value, float) and value.is_integer():
+    if lenient and isinstance(value, float) and value.is_integer():
         # 3.0 for an integer field is plainly 3; 3.5 is refused below rather than cut.
         value = int(value)
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
