@@ -12,7 +12,7 @@ import os
 import sys
 import traceback
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TextIO
 
 from ar4sim.cli._graph import CliError
 
@@ -159,7 +159,7 @@ def check_arguments(description: LaunchDescription, given: list[tuple[str, str]]
     return warnings
 
 
-def print_user_traceback(exc: BaseException, stream: object) -> None:
+def print_user_traceback(exc: BaseException, stream: TextIO) -> None:
     """Print the traceback of a launch file's own exception, without ar4sim's frames."""
     import ar4sim
 
@@ -174,7 +174,7 @@ def print_user_traceback(exc: BaseException, stream: object) -> None:
     lines = ["Traceback (most recent call last), in the launch file:\n"]
     lines += traceback.format_list(frames)
     lines += traceback.format_exception_only(type(cause), cause)
-    print("".join(lines).rstrip(), file=stream)  # type: ignore[call-overload]
+    print("".join(lines).rstrip(), file=stream)
 
 
 def run_launch(args: argparse.Namespace) -> int:

@@ -12,8 +12,12 @@ import os
 import signal
 import sys
 from types import FrameType
+from typing import TYPE_CHECKING
 
 from ar4sim.cli._graph import CliError
+
+if TYPE_CHECKING:
+    from ar4sim.nodes.registry import Main
 
 
 class RunCommandError(CliError):
@@ -78,10 +82,10 @@ def run_executable(args: argparse.Namespace) -> int:
     return _run_registered(entry.load(), list(args.argv), named)
 
 
-def _run_registered(main: object, argv: list[str], named: dict[str, str]) -> int:
+def _run_registered(main: Main, argv: list[str], named: dict[str, str]) -> int:
     from ar4sim.launch.execution.graph_seam import open_graph_context
     from ar4sim.launch.execution.node_logging import ros_console_logging
-    from ar4sim.nodes.registry import Main, RunContext
+    from ar4sim.nodes.registry import RunContext
 
     graph = open_graph_context()
     run = RunContext(argv=argv, graph=graph, named_args=named)
@@ -91,9 +95,8 @@ def _run_registered(main: object, argv: list[str], named: dict[str, str]) -> int
 
     previous = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        entry: Main = main  # type: ignore[assignment]
         with ros_console_logging():
-            return int(entry(run) or 0)
+            return int(main(run) or 0)
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)

@@ -36,7 +36,7 @@ def _children(
 ) -> None:
     from ar4sim.launch.launch_ros.actions.push_ros_namespace import PushRosNamespace
     from ar4sim.launch.launch_ros.namespaces import make_namespace_absolute, prefix_namespace
-    from ar4sim.launch.substitutions.text_substitution import TextSubstitution
+    from ar4sim.launch.utilities.plain_text import plain_text
 
     groups: list[tuple[str | None, Sequence[LaunchDescriptionEntity]]] = [
         (None, entity.describe_sub_entities())
@@ -51,8 +51,6 @@ def _children(
         label = f"({reason}) " if reason else ""
         lines.append(f"{indent}{branch}{label}{_line(sub, namespace)}")
         _children(sub, indent + carry, namespace, lines)
-        if isinstance(sub, PushRosNamespace) and all(
-            isinstance(s, TextSubstitution) for s in sub.namespace
-        ):
-            pushed = "".join(s.text for s in sub.namespace)
+        pushed = plain_text(sub.namespace) if isinstance(sub, PushRosNamespace) else None
+        if pushed is not None:
             namespace = make_namespace_absolute(prefix_namespace(namespace, pushed))

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ar4sim.launch.event import Event
 
@@ -48,8 +48,8 @@ class ProcessExited(RunningProcessEvent):
 
     name = "launch.events.process.ProcessExited"
 
-    def __init__(self, *, returncode: int, **kwargs: object) -> None:
-        super().__init__(**kwargs)  # type: ignore[arg-type]
+    def __init__(self, *, returncode: int, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
         self.returncode = returncode
 
 
@@ -58,8 +58,8 @@ class ProcessIO(RunningProcessEvent):
 
     name = "launch.events.process.ProcessIO"
 
-    def __init__(self, *, text: bytes, fd: int, **kwargs: object) -> None:
-        super().__init__(**kwargs)  # type: ignore[arg-type]
+    def __init__(self, *, text: bytes, fd: int, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
         self.text = text
         self.from_stdout = fd == 1
         self.from_stderr = fd == 2

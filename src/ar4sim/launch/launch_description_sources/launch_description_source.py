@@ -10,6 +10,7 @@ from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
     normalize_to_list_of_substitutions,
 )
 from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
+from ar4sim.launch.utilities.plain_text import plain_text
 
 if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
@@ -30,16 +31,16 @@ class LaunchDescriptionSource:
     ) -> None:
         self.__description = launch_description
         self.__location_subs = normalize_to_list_of_substitutions(location)
-        self.__location: str | None = None
+        plain = plain_text(self.__location_subs)
+        self.__location: str | None = (
+            plain if launch_description is not None and plain != "<string>" else None
+        )
         if method is not None:
             self.method = method
 
     @property
     def location(self) -> str | None:
         """Return the evaluated location, once known (None before the first load)."""
-        if self.__location is None and self.__description is not None:
-            text = describe_substitutions(self.__location_subs)
-            return None if text == "'<string>'" else _plain(self.__location_subs)
         return self.__location
 
     def describe(self) -> str:
@@ -50,7 +51,7 @@ class LaunchDescriptionSource:
         """Return the description if it can be had without evaluating substitutions."""
         if self.__description is not None:
             return self.__description
-        plain = _plain(self.__location_subs)
+        plain = plain_text(self.__location_subs)
         if plain is None:
             return None
         try:
@@ -70,11 +71,3 @@ class LaunchDescriptionSource:
     def load(self, path: str) -> LaunchDescription:
         """Load the description at `path` (subclasses know the file kinds)."""
         raise InvalidLaunchFileError(f"{type(self).__name__} cannot load files ({path})")
-
-
-def _plain(subs: list) -> str | None:  # type: ignore[type-arg]
-    from ar4sim.launch.substitutions.text_substitution import TextSubstitution
-
-    if all(isinstance(sub, TextSubstitution) for sub in subs):
-        return "".join(sub.text for sub in subs)
-    return None

@@ -31,6 +31,7 @@ from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
     normalize_to_list_of_substitutions,
 )
 from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
+from ar4sim.launch.utilities.plain_text import plain_text
 from ar4sim.launch.utilities.split_arguments import split_arguments
 
 if TYPE_CHECKING:
@@ -170,7 +171,7 @@ class Node(ExecuteProcess):
         ]
         if self.__node_name is not None:
             parts.append(f"name={_describe(self.__node_name)}")
-        own = _plain(self.__namespace)
+        own = plain_text(self.__namespace)
         if self.__namespace is not None and own is None:
             parts.append(f"namespace={_describe(self.__namespace)}")
         else:
@@ -292,8 +293,9 @@ class Node(ExecuteProcess):
             write_params_file,
         )
 
+        namespace = self.expanded_node_namespace or "/"
         if self.expanded_node_name is not None:
-            key = self.expanded_node_namespace.rstrip("/") + "/" + self.expanded_node_name  # type: ignore[union-attr]
+            key = namespace.rstrip("/") + "/" + self.expanded_node_name
         else:
             key = "/**"
         args: list[str] = []
@@ -368,16 +370,6 @@ def _describe_value(value: Any) -> str:
         return f"[{', '.join(_describe_value(v) for v in value)}]"
     describe = getattr(value, "describe", None)
     return describe() if callable(describe) else repr(value)
-
-
-def _plain(subs: list[Any] | None) -> str | None:
-    from ar4sim.launch.substitutions.text_substitution import TextSubstitution
-
-    if subs is None:
-        return None
-    if all(isinstance(s, TextSubstitution) for s in subs):
-        return "".join(s.text for s in subs)
-    return None
 
 
 def _parse_param(entity: Entity, parser: Parser) -> Any:
