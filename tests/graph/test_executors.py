@@ -116,3 +116,28 @@ def test_overrunning_timer_in_exclusive_group_does_not_pile_up(ctx: Context) -> 
     executor.shutdown()
     assert calls >= 3
     assert cpu_s < 0.1, f"waiting threads spun: {cpu_s:.2f} s of CPU for 0.15 s of callbacks"
+
+
+def test_spin_until_future_complete_returns_soon_after_a_response(ctx: Context) -> None:
+    server = Node(ctx, "prompt_server")
+    server.create_service(
+        "std_srvs/srv/Trigger", "prompt", lambda req, res: (setattr(res, "success", True), res)[1]
+    )
+    serving = SingleThreadedExecutor()
+    serving.add_node(server)
+    thread = threading.Thread(target=serving.spin, daemon=True)
+    thread.start()
+    try:
+        caller = Node(ctx, "prompt_caller")
+        client = caller.create_client("std_srvs/srv/Trigger", "/prompt")
+        assert client.wait_for_service(2.0)
+        executor = SingleThreadedExecutor()
+        executor.add_node(caller)
+        future = client.call_async(client.new_request())
+        started = time.monotonic()
+        assert executor.spin_until_future_complete(future, timeout_s=5.0)
+        assert time.monotonic() - started < 0.15
+        assert future.result().success
+    finally:
+        serving.shutdown()
+        thread.join(2.0)

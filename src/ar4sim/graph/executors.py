@@ -167,10 +167,9 @@ class Executor:
                     entity = self._ready.get(timeout=self._wait_s(remaining, timers))
                 except queue.Empty:
                     continue
-            if entity is None:
-                if self._run_due_timers(self._timers()):
-                    return
-                continue
+            if entity is None:  # a wake-up: let the caller look at what changed
+                self._run_due_timers(self._timers())
+                return
             if self._execute(entity):
                 return
 
