@@ -194,3 +194,12 @@ def test_serialised_once_per_message_and_only_for_other_processes() -> None:
                 pub.publish(ctx.store.new("std_msgs/msg/String", data="y"))
             assert spin_until(executor, lambda: len(got) == 30)
             assert CountingStore.serialized == before + 5  # once per message, not per reader
+
+
+def test_node_with_bad_override_fails_clearly_and_leaves_no_trace(ctx: Context) -> None:
+    from ar4sim.graph.parameters import ParameterError
+
+    with pytest.raises(ParameterError, match="use_sim_time"):
+        Node(ctx, "broken", cli_args=["--ros-args", "-p", "use_sim_time:=5"])
+    assert ctx.nodes() == []
+    assert ctx.graph.wait_for(lambda g: "/broken" not in g.node_names(), 2.0)

@@ -109,13 +109,17 @@ class Node:
         )
         self._node_token = Announcement(node_token, context.declare_token(node_token))
 
-        if not self._parameters.has(USE_SIM_TIME):
-            self.declare_parameter(USE_SIM_TIME, False)
-        self._parameters.add_post_set_callback(self._on_parameters_set)
-        self._apply_use_sim_time(bool(self.get_parameter(USE_SIM_TIME).value))
         self._parameter_services: list[Any] = []
-        if start_parameter_services:
-            self._start_parameter_services()
+        try:
+            if not self._parameters.has(USE_SIM_TIME):
+                self.declare_parameter(USE_SIM_TIME, False)
+            self._parameters.add_post_set_callback(self._on_parameters_set)
+            self._apply_use_sim_time(bool(self.get_parameter(USE_SIM_TIME).value))
+            if start_parameter_services:
+                self._start_parameter_services()
+        except BaseException:
+            self.destroy_node()  # leave no half-made node in the graph
+            raise
 
     def _start_parameter_services(self) -> None:
         from ar4sim.graph.parameter_service import ParameterEventPublisher, ParameterService
