@@ -108,7 +108,7 @@ def test_executable_set_env_timer_and_shutdown(run_launch: Runner) -> None:
         <set_env name="AR4SIM_XML_VAR" value="from-xml"/>
         <executable
             cmd="{sys.executable} -c 'import os; print(os.environ[&quot;AR4SIM_XML_VAR&quot;])'"
-                    name="show" output="screen" shell="true"/>
+                    name="show" output="screen"/>
         <timer period="0.3"><shutdown reason="timer done"/></timer>
         """
     )
@@ -207,3 +207,16 @@ def test_seed_node_unknown_named_arg_names_node_file_and_line(run_launch: Runner
 def test_malformed_xml_names_line() -> None:
     with pytest.raises(InvalidFrontendLaunchFileError, match=r"inline.xml:3: not well-formed"):
         parse_frontend_text("<launch>\n<log message='a'/>\n<log", "xml", "inline.xml")
+
+
+def test_arguments_split_like_a_shell() -> None:
+    from ar4sim.launch.frontend.parser import Parser
+    from ar4sim.launch.launch_context import LaunchContext
+    from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
+    from ar4sim.launch.utilities.split_arguments import split_arguments
+
+    subs = Parser().parse_substitution("a  $(var v)b 'c d' \"\" -x='1 2'")
+    ctx = LaunchContext()
+    ctx.launch_configurations["v"] = "V W"
+    args = [perform_substitutions(ctx, arg) for arg in split_arguments(subs)]
+    assert args == ["a", "V Wb", "c d", "", "-x=1 2"]

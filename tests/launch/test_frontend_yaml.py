@@ -110,3 +110,27 @@ def test_unknown_tag_and_bad_shape() -> None:
         yaml_launch("- log: {message: hi}\n")
     with pytest.raises(InvalidFrontendLaunchFileError, match="inline.yaml:2: <prm> is not valid"):
         yaml_launch("launch:\n- node: {pkg: a, exec: b, prm: [{name: x, value: 1}]}\n")
+
+
+def test_executable_set_env_timer_and_shutdown(run_launch: Runner) -> None:
+    import sys
+
+    description = yaml_launch(
+        f"""
+launch:
+- set_env: {{name: AR4SIM_YAML_VAR, value: from-yaml}}
+- set_remap: {{from: /a, to: /b}}
+- set_parameter: {{name: p, value: 1}}
+- executable:
+    cmd: "{sys.executable} -c 'import os; print(os.environ[\\"AR4SIM_YAML_VAR\\"])'"
+    name: show
+    output: screen
+- timer:
+    period: 0.3
+    children:
+    - shutdown: {{reason: yaml timer}}
+"""
+    )
+    code, out = run_launch(description)
+    assert code == 1, out
+    assert "[show-1] from-yaml" in out and "yaml timer" in out

@@ -85,7 +85,8 @@ def test_embedded_respawn(run_launch: Runner) -> None:
     assert len(echo_lines(out)) == 2 and "respawning" in out
 
 
-def test_sigint_stops_every_node_with_exit_code_0(tmp_path: Path) -> None:
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_stops_every_node_with_exit_code_0(tmp_path: Path, signum: int) -> None:
     launch = tmp_path / "three.launch.py"
     launch.write_text(
         "from launch import LaunchDescription\n"
@@ -100,11 +101,13 @@ def test_sigint_stops_every_node_with_exit_code_0(tmp_path: Path) -> None:
         "                       name='sleeper'),\n"
         "    ])\n"
     )
+    log_dir = tmp_path / "logs"
     proc = subprocess.Popen(
         [sys.executable, "-m", "ar4sim", "launch", str(launch)],
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
+        env=dict(os.environ, AR4SIM_LOG_DIR=str(log_dir)),
     )
     assert proc.stdout is not None
     lines = []
@@ -120,12 +123,15 @@ def test_sigint_stops_every_node_with_exit_code_0(tmp_path: Path) -> None:
         .split("[")[-1]
         .rstrip("]\n")
     )
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(signum)
     rest, _ = proc.communicate(timeout=20)
     assert proc.returncode == 0, rest
     assert "sending signal 'SIGINT'" in rest
     with pytest.raises(ProcessLookupError):
         os.kill(sleeper_pid, 0)
+    (run_dir,) = log_dir.iterdir()
+    log = (run_dir / "launch.log").read_text()
+    assert "ready: 3 started" in log and "cmd: idle --ros-args -r __node:=a -r __ns:=/left" in log
 
 
 def test_unregistered_executable_runs_from_the_package_lib_folder(
