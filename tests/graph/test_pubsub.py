@@ -203,3 +203,16 @@ def test_node_with_bad_override_fails_clearly_and_leaves_no_trace(ctx: Context) 
         Node(ctx, "broken", cli_args=["--ros-args", "-p", "use_sim_time:=5"])
     assert ctx.nodes() == []
     assert ctx.graph.wait_for(lambda g: "/broken" not in g.node_names(), 2.0)
+
+
+def test_publish_after_destroy_or_close_returns_false(caplog: pytest.LogCaptureFixture) -> None:
+    with Context() as ctx:
+        node = Node(ctx, "closing")
+        pub = node.create_publisher("std_msgs/msg/String", "/closing", 10)
+        msg = ctx.store.new("std_msgs/msg/String", data="x")
+        assert pub.publish(msg) is True
+        node.destroy_node()
+        with caplog.at_level(logging.WARNING):
+            assert pub.publish(msg) is False
+            assert pub.publish(msg) is False
+    assert caplog.text.count("was destroyed; message dropped") == 1

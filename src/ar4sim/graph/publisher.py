@@ -85,13 +85,18 @@ class Publisher:
             self._matching_listener = self._zpub.declare_matching_listener(self._on_matching)
         self._local = ctx._bus.add_publisher(self)
         self._destroyed = False
+        self._warned = False
         self.publish_count = 0
 
     def _on_matching(self, status: Any) -> None:
         self._remote_matched = status.matching
 
-    def publish(self, msg: Any) -> None:
-        """Send `msg` to every subscription of the topic (raise if it is not `msg_type`)."""
+    def publish(self, msg: Any) -> bool:
+        """Send `msg` to every subscription of the topic; return False if it could not go out.
+
+        A message of another type raises GraphError; a destroyed publisher, or a transport that
+        is gone (the process shutting down), makes it return False, with one warning.
+        """
         declared = getattr(msg, "__msgtype__", None)
         if declared != self.msg_type:
             raise GraphError(
@@ -100,7 +105,8 @@ class Publisher:
                 f"store.new({self.msg_type!r})"
             )
         if self._destroyed:
-            raise GraphError(f"publisher of {self.topic_name} was destroyed")
+            self._warn_once(f"publisher of {self.topic_name} was destroyed; message dropped")
+            return False
         self.publish_count += 1
         if self._cache is not None:
             self._cache.append(msg)
@@ -108,7 +114,17 @@ class Publisher:
             subscription._deliver_local(msg, self.msg_type)
         if self._remote_matched:
             payload = self._store.serialize(msg, self.msg_type)
-            self._zpub.put(payload, attachment=attachment.encode(next(self._seq), self.gid))
+            try:
+                self._zpub.put(payload, attachment=attachment.encode(next(self._seq), self.gid))
+            except Exception as exc:  # the session closed under a publishing thread
+                self._warn_once(f"publisher of {self.topic_name} cannot send: {exc}")
+                return False
+        return True
+
+    def _warn_once(self, message: str) -> None:
+        if not self._warned:
+            self._warned = True
+            self.node.get_logger().warning(message)
 
     def latched(self) -> list[Any]:
         """Return the messages a late transient-local subscriber of this process gets."""
