@@ -96,6 +96,7 @@ class Client:
 
         if self._destroyed:
             raise GraphError(f"client of {self.service_name} was destroyed")
+        self.node._check_alive()
         declared = getattr(request, "__msgtype__", None)
         if declared != self._desc.request:
             raise GraphError(
