@@ -52,6 +52,13 @@ class LaunchLogger:
                 self._screen.write(f"{shown}{text}\n")
                 self._screen.flush()
 
+    def close(self) -> None:
+        """Close the log file; later lines go to the screen only."""
+        with self._lock:
+            log_file, self._file = self._file, None
+        if log_file is not None:
+            log_file.close()
+
     def debug(self, message: str) -> None:
         """Log at DEBUG as `launch`."""
         self.log("DEBUG", "launch", message)

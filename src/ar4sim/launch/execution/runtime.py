@@ -53,9 +53,10 @@ class LaunchRuntime:
         self.screen = screen or sys.stdout
         self.log_dir = log_dir or create_run_log_dir()
         self.log_dir.mkdir(parents=True, exist_ok=True)
-        self._log_file = open(self.log_dir / "launch.log", "a", encoding="utf-8")  # noqa: SIM115
+        log_file = open(self.log_dir / "launch.log", "a", encoding="utf-8")  # noqa: SIM115
         self.colour = bool(getattr(self.screen, "isatty", lambda: False)())
-        self.logger = LaunchLogger(self.screen, self._log_file, colour=self.colour)
+        self.logger = LaunchLogger(self.screen, log_file, colour=self.colour)
+        """Owns launch.log from here on; `close()` closes it."""
         self._registry = registry
         self._lock = threading.Lock()
         self._counter = 0
@@ -151,4 +152,4 @@ class LaunchRuntime:
                 graph.close()
             except Exception as exc:  # the launch is ending either way; say why and go on
                 self.logger.warning(f"closing the node graph failed: {exc}")
-        self._log_file.close()
+        self.logger.close()
