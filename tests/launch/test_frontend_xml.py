@@ -179,15 +179,24 @@ def test_unknown_substitution_and_unclosed() -> None:
 
 
 def test_seed_node_arg_children_become_named_args(run_launch: Runner) -> None:
+    import json
+
     description = xml(
         """
-        <node pkg="ar4sim_testing" exec="echo" name="e">
+        <let name="who" value="world"/>
+        <node pkg="ar4sim_testing" exec="echo" name="e" output="screen">
             <arg name="greeting" value="hello $(var who)"/>
+            <arg name="count" value="2"/>
         </node>
+        <timer period="0.3"><shutdown reason="seen"/></timer>
         """
     )
-    node = description.entities[0]
-    assert "greeting=" in node.describe()
+    code, out = run_launch(description)
+    assert code == 1, out
+    line = next(x for x in out.splitlines() if "] echo {" in x)
+    seen = json.loads(line.split("echo ", 1)[1])
+    assert seen["named"] == {"greeting": "hello world", "count": "2"}
+    assert seen["argv"] == ["--ros-args", "-r", "__node:=e"]
 
 
 def test_seed_node_unknown_named_arg_names_node_file_and_line(run_launch: Runner) -> None:
