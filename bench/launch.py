@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import signal
+import socket
 import statistics
 import subprocess
 import sys
@@ -62,6 +63,14 @@ def generate_launch_description():
 """
 
 
+def free_port() -> int:
+    """Return a TCP port on loopback that nothing listens on now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        port: int = sock.getsockname()[1]
+        return port
+
+
 def one_run(launch_file: Path, env: dict[str, str]) -> tuple[float, int, int]:
     """Return (seconds to the ready line, nodes it reports started, exit code after SIGINT)."""
     start = time.monotonic()
@@ -88,7 +97,9 @@ def main() -> None:
         launch_file = folder / "seed_shaped.launch.py"
         launch_file.write_text(MAIN)
         env = dict(os.environ, AR4SIM_LOG_DIR=str(folder / "log"))
+        # A graph of its own: no user's running system is joined or disturbed.
         env.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
+        env.setdefault("AR4SIM_ROUTER", f"tcp/127.0.0.1:{free_port()}")
         runs = [one_run(launch_file, env) for _ in range(RUNS)]
     times = [r[0] for r in runs]
     print(json.dumps({
