@@ -155,3 +155,20 @@ def test_print_and_show_never_run_commands(tmp_path: Path, flag: str) -> None:
     done = ar4sim("launch", str(launch), flag)
     assert done.returncode == 0, done.stderr
     assert not marker.exists()
+
+
+def test_error_at_run_time_in_the_launch_file_shows_its_line(tmp_path: Path) -> None:
+    launch = tmp_path / "late.launch.py"
+    launch.write_text(
+        "from launch import LaunchDescription\n"
+        "from launch.actions import OpaqueFunction\n"
+        "def boom(context):\n"
+        "    return [1 / 0]\n"
+        "def generate_launch_description():\n"
+        "    return LaunchDescription([OpaqueFunction(function=boom)])\n"
+    )
+    done = ar4sim("launch", str(launch))
+    assert done.returncode == 1
+    assert "ZeroDivisionError" in done.stdout
+    assert f'File "{launch}", line 4, in boom' in done.stdout
+    assert "launch_service.py" not in done.stdout

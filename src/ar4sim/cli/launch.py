@@ -12,7 +12,7 @@ import os
 import sys
 import traceback
 from pathlib import Path
-from typing import TYPE_CHECKING, TextIO
+from typing import TYPE_CHECKING
 
 from ar4sim.cli._graph import CliError
 
@@ -159,24 +159,6 @@ def check_arguments(description: LaunchDescription, given: list[tuple[str, str]]
     return warnings
 
 
-def print_user_traceback(exc: BaseException, stream: TextIO) -> None:
-    """Print the traceback of a launch file's own exception, without ar4sim's frames."""
-    import ar4sim
-
-    own = str(Path(ar4sim.__file__).resolve().parent)
-    share = os.path.join(own, "share")
-    cause = exc.__cause__ or exc
-    frames = [
-        f
-        for f in traceback.extract_tb(cause.__traceback__)
-        if not f.filename.startswith(own) or f.filename.startswith(share)
-    ]
-    lines = ["Traceback (most recent call last), in the launch file:\n"]
-    lines += traceback.format_list(frames)
-    lines += traceback.format_exception_only(type(cause), cause)
-    print("".join(lines).rstrip(), file=stream)
-
-
 def run_launch(args: argparse.Namespace) -> int:
     """Run the `launch` verb; return the exit code."""
     from ar4sim.launch.compat_aliases import ros_launch_aliases
@@ -191,8 +173,10 @@ def run_launch(args: argparse.Namespace) -> int:
         with ros_launch_aliases():
             return _launch(path, given, args)
     except LaunchFileRaisedError as exc:
+        from ar4sim.launch.utilities.user_traceback import format_user_traceback
+
         print(f"[ERROR] [launch]: {exc}", file=sys.stderr)
-        print_user_traceback(exc, sys.stderr)
+        print(format_user_traceback(exc), file=sys.stderr)
         return 1
     except (LaunchError, LaunchCommandError) as exc:
         print(f"[ERROR] [launch]: {exc}", file=sys.stderr)

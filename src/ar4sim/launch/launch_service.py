@@ -173,13 +173,17 @@ class LaunchService:
             self._visit(sub)
 
     def _fail(self, exc: Exception, where: str) -> None:
+        from ar4sim.launch.utilities.user_traceback import format_user_traceback
+
         runtime = self.context.runtime
         self._failed = True
         message = str(exc) if isinstance(exc, LaunchError) else f"{type(exc).__name__}: {exc}"
         if runtime is not None:
             runtime.log("ERROR", "launch", f"{message}\n(while visiting {where})")
-            if self._debug or not isinstance(exc, LaunchError):
+            if self._debug:
                 runtime.log("ERROR", "launch", "".join(traceback.format_exception(exc)).rstrip())
+            elif not isinstance(exc, LaunchError):
+                runtime.log("ERROR", "launch", format_user_traceback(exc))
         if self._shutdown is None:
             self.context.emit_event_sync(Shutdown(reason=f"error: {message}"))
 
