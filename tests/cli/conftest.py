@@ -38,6 +38,16 @@ class Background:
     proc: subprocess.Popen[str]
     lines: queue.Queue[str] = field(default_factory=queue.Queue)
     seen: list[str] = field(default_factory=list)
+    pump: threading.Thread | None = None
+
+    def all_lines(self, timeout_s: float = 10.0) -> list[str]:
+        """Return every line printed, once the process has ended and its output is read."""
+        self.proc.wait(timeout_s)
+        if self.pump is not None:
+            self.pump.join(timeout_s)
+        while not self.lines.empty():
+            self.seen.append(self.lines.get_nowait())
+        return self.seen
 
     def wait_for(self, text: str, timeout_s: float = 20.0) -> str:
         deadline = time.monotonic() + timeout_s
@@ -101,7 +111,8 @@ class Cli:
             for line in proc.stdout:
                 bg.lines.put(line.rstrip("\n"))
 
-        threading.Thread(target=pump, daemon=True).start()
+        bg.pump = threading.Thread(target=pump, daemon=True)
+        bg.pump.start()
         self._started.append(bg)
         return bg
 

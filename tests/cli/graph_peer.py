@@ -12,7 +12,15 @@ import threading
 import time
 from typing import Any
 
-from ar4sim.graph import ActionServer, Context, GoalResponse, MultiThreadedExecutor, Node
+from ar4sim.graph import (
+    ActionServer,
+    CancelResponse,
+    Context,
+    GoalResponse,
+    MultiThreadedExecutor,
+    Node,
+    ReentrantCallbackGroup,
+)
 from ar4sim.msgs import default_store
 
 
@@ -39,6 +47,8 @@ def main() -> int:
 
         def execute(handle: Any) -> Any:
             order = handle.request.order
+            if order >= 100:
+                return run_until_canceled(handle)
             sequence = [0, 1][: max(order, 0)]
             feedback = store.new("example_interfaces/action/Fibonacci_Feedback")
             for _ in range(2, order):
@@ -54,12 +64,22 @@ def main() -> int:
                 handle.succeed()
             return result
 
+        def run_until_canceled(handle: Any) -> Any:
+            # A goal that only a cancel ends (order >= 100), for the Ctrl-C test.
+            deadline = time.monotonic() + 20.0
+            while not handle.is_cancel_requested and time.monotonic() < deadline:
+                time.sleep(0.02)
+            handle.canceled()
+            return store.new("example_interfaces/action/Fibonacci_Result")
+
         ActionServer(
             node,
             "example_interfaces/action/Fibonacci",
             "/fibonacci",
             execute,
             goal_callback=goal_callback,
+            cancel_callback=lambda _handle: CancelResponse.ACCEPT,
+            callback_group=ReentrantCallbackGroup(),
         )
         executor = MultiThreadedExecutor()
         executor.add_node(node)

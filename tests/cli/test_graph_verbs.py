@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import signal
 from typing import Any
 
 import yaml
@@ -100,6 +101,16 @@ def test_send_goal_rejected_and_aborted(cli: Cli, peer: Background) -> None:
     )
     assert aborted.returncode == 0, aborted.stderr
     assert aborted.stdout.rstrip().endswith("Goal finished with status: ABORTED")
+
+
+def test_ctrl_c_cancels_a_running_goal(cli: Cli, peer: Background) -> None:
+    send = cli.start_cli(
+        "action", "send_goal", "/fibonacci", "example_interfaces/action/Fibonacci", "{order: 100}"
+    )
+    send.wait_for("Goal accepted with ID:")
+    assert send.stop(signal.SIGINT) == 130
+    lines = send.all_lines()
+    assert lines[-2:] == ["Canceling goal...", "Goal canceled."]
 
 
 def test_send_goal_without_a_server_times_out(cli: Cli) -> None:
