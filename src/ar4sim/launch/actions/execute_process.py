@@ -274,6 +274,7 @@ class ExecuteProcess(Action):
                 try:
                     runner = self.make_runner(context, cmd, cwd, env)
                     self.__runner = runner
+                    runtime.track(runner)
                     await runner.start(on_output)
                 except Exception as exc:
                     runtime.log("ERROR", name, f"failed to start: {exc}")

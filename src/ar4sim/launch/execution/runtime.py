@@ -8,6 +8,7 @@ the end) and counts the runs that have not yet started, so that the service can 
 
 from __future__ import annotations
 
+import signal
 import sys
 import threading
 from collections.abc import Callable
@@ -21,6 +22,7 @@ from ar4sim.launch.execution.thread_output import ThreadRoutedStream
 
 if TYPE_CHECKING:
     from ar4sim.graph import Context
+    from ar4sim.launch.execution.runner import Runner
     from ar4sim.nodes.registry import ExecutableRegistry
 
 _COLOURS = ("\033[36m", "\033[35m", "\033[34m", "\033[32m", "\033[33m", "\033[96m", "\033[95m")
@@ -65,6 +67,7 @@ class LaunchRuntime:
         self._failed = 0
         self._graph: Context | None = None
         self._shutdown_callbacks: list[Callable[[], None]] = []
+        self._runners: list[Runner] = []
         self.stdout_router = ThreadRoutedStream(sys.stdout)
         self.stderr_router = ThreadRoutedStream(sys.stderr)
 
@@ -123,6 +126,11 @@ class LaunchRuntime:
         """Return how many processes and nodes have started."""
         return self._started
 
+    def track(self, runner: Runner) -> None:
+        """Remember `runner`, so that `close()` can make sure nothing outlives the launch."""
+        with self._lock:
+            self._runners.append(runner)
+
     # -- the graph ---------------------------------------------------------------------------
     def graph(self) -> Context:
         """Return the graph Context of this launch's process, opening it on first use."""
@@ -145,7 +153,10 @@ class LaunchRuntime:
             callback()
 
     def close(self) -> None:
-        """Close the graph and the log file."""
+        """Kill whatever still runs (after an orderly stop, nothing), close graph and log."""
+        for runner in self._runners:
+            if runner.send_signal(signal.SIGKILL):
+                self.logger.warning(f"killed process {runner.pid}, still running at the end")
         graph, self._graph = self._graph, None
         if graph is not None:
             try:
