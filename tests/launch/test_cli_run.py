@@ -54,7 +54,7 @@ def test_run_exit_code_and_unknown_executable() -> None:
         timeout=30,
         check=False,
     )
-    assert done.returncode == 1 and "it offers: echo, idle" in done.stderr
+    assert done.returncode == 1 and "it offers: echo, idle, stubborn" in done.stderr
     done = subprocess.run(
         [
             sys.executable,

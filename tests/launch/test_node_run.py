@@ -67,7 +67,7 @@ def test_embedded_node_exit_code_and_crash(run_launch: Runner) -> None:
 def test_unknown_executable_lists_what_the_package_offers(run_launch: Runner) -> None:
     code, out = run_launch(Node(package="ar4sim_testing", executable="nope"))
     assert code == 1
-    assert "no executable 'nope'" in out and "echo, idle" in out
+    assert "no executable 'nope'" in out and "echo, idle, stubborn" in out
 
 
 def test_embedded_respawn(run_launch: Runner) -> None:
@@ -153,3 +153,16 @@ def test_unregistered_executable_runs_from_the_package_lib_folder(
     )
     assert code == 0, out
     assert "[hello-1] hello --ros-args -r __node:=h" in out
+
+
+def test_embedded_node_ignoring_shutdown_is_left_behind_not_waited_for(run_launch: Runner) -> None:
+    start = time.monotonic()
+    code, out = run_launch(
+        Node(package="ar4sim_testing", executable="stubborn"),
+        stop_after(0.2),
+        timeouts_s=0.2,
+    )
+    assert time.monotonic() - start < 5
+    assert code == 1
+    assert "sending signal 'SIGTERM'" in out and "sending signal 'SIGKILL'" in out
+    assert "did not stop; its thread is left behind" in out

@@ -341,7 +341,8 @@ class ExecuteProcess(Action):
                     runtime.log("WARNING", name, "did not stop; its thread is left behind")
                 return
             try:
-                await asyncio.wait_for(asyncio.shield(self.__future), timeout=wait_s or None)
+                timeout = None if signum == signal.SIGKILL else wait_s
+                await asyncio.wait_for(asyncio.shield(self.__future), timeout=timeout)
                 return
             except TimeoutError:
                 continue
