@@ -17,7 +17,7 @@ BUILTIN: tuple[Executable, ...] = (
     Executable("ar4sim_testing", "echo", "ar4sim.launch.testing.echo:main",
                named_args=("greeting", "count"), description="print argv and named args as JSON"),
     Executable("ar4sim_testing", "stubborn", "ar4sim.launch.testing.stubborn:main",
-               description="ignore shutdown for 30 s (launch tests of the kill timeout)"),
+               description="ignore shutdown for 3 s (launch tests of the kill timeout)"),
     Executable("controller_manager", "spawner", "ar4sim.nodes.controller_manager.spawner:main",
                named_args=("controller_name", "controller_manager", "params_file"),
                description="load, configure and activate controllers on a controller manager"),

@@ -1,4 +1,4 @@
-"""`ar4sim_testing stubborn`: ignore the shutdown request for a long time (up to 30 s)."""
+"""`ar4sim_testing stubborn`: ignore the shutdown request for a long time (3 s)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from ar4sim.nodes.registry import RunContext
 
-IGNORE_S = 30.0
+IGNORE_S = 3.0
 
 
 def main(run: RunContext) -> int:
