@@ -4,9 +4,9 @@ Full: the shipped empty world served by the world server (/clock and model poses
 a graph of its own: a free loopback port, a random ROS domain), two AR4 arms spawned from the
 real xacro at x = ∓0.5 m, each with its controller manager (joint_state_broadcaster,
 joint_trajectory_controller, gripper_controller) at 60 Hz on MuJoCo-backed hardware, both arms
-following back-and-forth trajectories, the world unpaced (AR4SIM_RTF=0). Raw: `mj_step` alone
-on a copy of the same compiled model. Prints one JSON line: full_rtf, raw_rtf, ratio (goals:
-full_rtf >= 20, ratio >= 0.5).
+following back-and-forth trajectories, the world run by its own loop, unpaced (AR4SIM_RTF=0).
+Raw: `mj_step` alone on a fresh state of the same compiled model. Prints one JSON line:
+full_rtf, raw_rtf, ratio (goals: full_rtf >= 20, ratio >= 0.5).
 """
 
 from __future__ import annotations
@@ -16,16 +16,18 @@ import math
 import os
 import random
 import socket
+import threading
 import time
 
 import mujoco
 
 from ar4sim.control.trajectory.point import JointTrajectory, TrajectoryPoint
 from ar4sim.description.xacro import process_xacro
+from ar4sim.graph import Context
 from ar4sim.packages.index import get_package_share_directory
 from ar4sim.sim.pose import Pose
 from ar4sim.sim.ros2_control_plugin import RobotControl, attach_controller_manager, find_plugin
-from ar4sim.sim.world import World
+from ar4sim.sim.world import HookStage, World
 
 SIM_SECONDS = float(os.environ.get("BENCH_SIM_SECONDS", "10"))
 CONTROLLERS = ("joint_state_broadcaster", "joint_trajectory_controller", "gripper_controller")
@@ -66,6 +68,15 @@ def send_trajectory(robot: RobotControl, sign: float, now_s: float) -> None:
     assert why is None, why
 
 
+def raw_steps(model: mujoco.MjModel, count: int) -> float:
+    """Return the wall time of `count` bare mj_step calls on a fresh state of `model`."""
+    data = mujoco.MjData(model)
+    start = time.perf_counter()
+    for _ in range(count):
+        mujoco.mj_step(model, data)
+    return time.perf_counter() - start
+
+
 def isolate_graph() -> None:
     """Put the bench's graph on a free loopback port and a domain no user runs."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
@@ -76,47 +87,62 @@ def isolate_graph() -> None:
 
 
 def main() -> None:
-    from ar4sim.graph import Context
-    from ar4sim.sim.world_server import WorldServer
-
     isolate_graph()
     context = Context()
+    try:
+        measure(context)
+    finally:
+        context.close()
+
+
+def measure(context: Context) -> None:
+    from ar4sim.sim.world_server import WorldServer
+
     world, robots = build_world()
     server = WorldServer(context, world)
-    steps = round(SIM_SECONDS / world.step_size_s)
-    chunk = 2000  # 2 s of sim time: each trajectory lasts 2 s, then the next one goes
-    # Raw stepping runs on its own state of the same model, chunk for chunk after the full
-    # one, so that a machine whose load changes slows both alike.
-    model = world.model
-    raw_data = mujoco.MjData(model)
-    full_wall = raw_wall = 0.0
-    done = 0
-    flip = 1.0
-    while done < steps:
-        count = min(chunk, steps - done)
-        start = time.perf_counter()
-        for i, robot in enumerate(robots):
-            send_trajectory(robot, flip if i == 0 else -flip, world.time_s)
-        status = world.step(count)
-        full_wall += time.perf_counter() - start
-        assert status.ok, status.errors
-        start = time.perf_counter()
-        for _ in range(count):
-            mujoco.mj_step(model, raw_data)
-        raw_wall += time.perf_counter() - start
-        done += status.steps
-        flip = -flip
-    moved = max(abs(float(v)) for v in world.data.qpos)
-    assert moved > 0.05, "the arms did not follow their trajectories"
-
-    server.close()
-    context.close()
+    try:
+        full_wall, raw_wall, steps = race(world, robots)
+    finally:
+        server.close()
     sim_s = steps * world.step_size_s
     full_rtf, raw_rtf = sim_s / full_wall, sim_s / raw_wall
     print(json.dumps({"full_rtf": round(full_rtf, 2), "raw_rtf": round(raw_rtf, 2),
                       "ratio": round(full_rtf / raw_rtf, 3), "sim_seconds": sim_s,
                       "arms": len(robots)}))
 
+
+def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
+    """Return the wall times of the full run and of raw stepping, and the steps each took."""
+    steps = round(SIM_SECONDS / world.step_size_s)
+    period = round(2.0 / world.step_size_s)  # each trajectory lasts 2 s, then the next one goes
+    stop = threading.Event()
+    flip = [1.0]
+
+    def drive(w: World) -> None:
+        if (w.time_ns // w.step_ns) % period == 0:
+            for i, robot in enumerate(robots):
+                send_trajectory(robot, flip[0] if i == 0 else -flip[0], w.time_s)
+            flip[0] = -flip[0]
+
+    def finish(w: World) -> None:
+        if w.time_ns >= steps * w.step_ns:
+            stop.set()
+            w.pause()  # the batch in flight ends here
+
+    world.add_hook(HookStage.BEFORE_STEP, drive, "bench trajectories")
+    world.add_hook(HookStage.AFTER_STEP, finish, "bench end")
+    model = world.model
+    # Raw stepping runs before and after, half each, so a change of machine load hits both.
+    raw_wall = raw_steps(model, steps // 2)
+    start = time.perf_counter()
+    world.run(stop)  # the world server's own loop
+    full_wall = time.perf_counter() - start
+    raw_wall += raw_steps(model, steps - steps // 2)
+    moved = max(abs(float(v)) for v in world.data.qpos)
+    assert moved > 0.05, "the arms did not follow their trajectories"
+    assert world.time_ns == steps * world.step_ns
+
+    return full_wall, raw_wall, steps
 
 if __name__ == "__main__":
     main()

@@ -219,3 +219,8 @@ def test_remove_takes_an_arm_and_its_manager_out(context: Context, server: World
     assert not client.call(request, timeout_s=5.0).success
     world.step(100)
     assert server.robots[0].loop.cycles == 6
+
+
+def test_run_to_sim_time_is_exact_when_unpaced(context: Context, server: WorldServer) -> None:
+    server.world.set_real_time_factor(0.0)
+    test_run_to_sim_time_runs_then_pauses(context, server)

@@ -25,6 +25,8 @@ if TYPE_CHECKING:
     import mujoco
 
 NS_PER_S = 1_000_000_000
+# Steps `run` takes at a time when unpaced (at most): pause and services still act within ~1 ms.
+_UNPACED_BATCH = 32
 
 
 # What a spawn may add to the spec, undone when the spawn fails (excludes name bodies, so first).
@@ -250,6 +252,9 @@ class World:
     # -- stepping ---------------------------------------------------------------------------
     def step(self, count: int = 1) -> StepStatus:
         """Advance the world by `count` steps (hooks, physics, hooks each); never raises."""
+        return self._step(count, stop_on_pause=False)
+
+    def _step(self, count: int, stop_on_pause: bool) -> StepStatus:
         import mujoco
 
         errors: list[str] = []
@@ -259,6 +264,8 @@ class World:
             warning = data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
             bad_before = warning.number
             for _ in range(max(0, count)):
+                if stop_on_pause and self._paused:
+                    break  # a hook paused the world (run_to_sim_time): the batch ends here
                 if self._hooks[HookStage.BEFORE_STEP]:
                     self._run_hooks(HookStage.BEFORE_STEP, errors)
                 mujoco.mj_step(model, data)
@@ -273,18 +280,29 @@ class World:
                 )
         return StepStatus(done, self.time_ns, tuple(errors))
 
-    def run(self, stop: threading.Event, on_status: Callable[[StepStatus], None] | None = None,
-            batch: int = 1) -> None:
+    def run(self, stop: threading.Event, on_status: Callable[[StepStatus], None] | None = None
+            ) -> None:
         """Step until `stop` is set, paced to the real-time factor, idle while paused."""
         while not stop.is_set():
             with self.lock:
                 if self._paused:
                     self._wake.wait(timeout=0.05)
                     continue
-                status = self.step(batch)
+                status = self._step(self._batch(), stop_on_pause=True)
             if not status.ok and on_status is not None:
                 on_status(status)
             self._pacer.wait(status.time_ns / NS_PER_S)
+
+    def _batch(self) -> int:
+        """Return how many steps `run` takes between two looks at the wall clock.
+
+        About a millisecond of wall time's worth: one step at real time, more when faster, so
+        that pacing and pausing stay responsive and cost little per step.
+        """
+        rtf = self._pacer.real_time_factor
+        if rtf == 0.0:
+            return _UNPACED_BATCH
+        return max(1, min(_UNPACED_BATCH, int(rtf * 0.001 / self.step_size_s)))
 
     def reset(self) -> None:
         """Put every body back where the world and spawns placed it, at time 0; run RESET hooks."""
