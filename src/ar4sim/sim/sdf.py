@@ -546,9 +546,9 @@ class _Loader:
             for i, first_body in enumerate(names):
                 for second_body in names[i + 1:]:
                     spec.add_exclude(bodyname1=first_body, bodyname2=second_body)
-        for child in model_el:
-            if child.tag in ("model", "include"):
-                self.warn(child, f"<{child.tag}> inside model '{model_name}' (a nested model) "
+        for nested in model_el:
+            if nested.tag in ("model", "include"):
+                self.warn(nested, f"<{nested.tag}> inside model '{model_name}' (a nested model) "
                           "is not simulated; it was skipped")
         first = links[0].get("name", "")
         return ModelInfo(
