@@ -139,8 +139,11 @@ class Executor:
             waiting = self._deferred.pop(id(group), None)
             for other in waiting or ():
                 self._deferred_ids.discard(id(other))
+        # Notifications that arrived while an entity waited were folded into its one deferral:
+        # queue it once per unit of work it still holds, or those units would wait for a new one.
         for other in waiting or ():
-            self._ready.put(other)
+            for _ in range(max(1, other._pending())):
+                self._ready.put(other)
 
     def _run_due_timers(self, timers: list[Timer]) -> bool:
         ran = False
