@@ -15,6 +15,7 @@ from ar4sim.graph import Context, Node, Parameter, SingleThreadedExecutor, qos_p
 from ar4sim.nodes.registry import RunContext
 from ar4sim.nodes.ros_gz_sim import create
 from ar4sim.packages.index import get_package_share_directory
+from ar4sim.sim.pose import Pose
 from ar4sim.sim.world import World
 from ar4sim.sim.world_server import WorldServer, control_service, create_service
 
@@ -224,3 +225,21 @@ def test_remove_takes_an_arm_and_its_manager_out(context: Context, server: World
 def test_run_to_sim_time_is_exact_when_unpaced(context: Context, server: WorldServer) -> None:
     server.world.set_real_time_factor(0.0)
     test_run_to_sim_time_runs_then_pauses(context, server)
+
+
+def test_spawn_relative_to_another_model(context: Context, server: WorldServer) -> None:
+    quarter_turn = Pose.from_xyz_rpy(1.0, 0.0, 0.0, 0.0, 0.0, 1.5707963267948966)
+    server.spawn(text=BOX, name="base", pose=quarter_turn)
+    probe = Node(context, "probe")
+    client = probe.create_client("ros_gz_interfaces/srv/SpawnEntity", create_service("default"))
+    assert client.wait_for_service(5.0)
+    request = context.store.new("ros_gz_interfaces/srv/SpawnEntity_Request")
+    factory = request.entity_factory
+    factory.name, factory.sdf, factory.relative_to = "on_top", BOX, "base"
+    factory.pose.position.x = 0.5
+    factory.pose.orientation.w = 1.0
+    assert client.call(request, timeout_s=5.0).success
+    # 0.5 m along the base's x axis, which the base's yaw turned onto the world's y.
+    assert server.world.model_pose("on_top").position == pytest.approx((1.0, 0.5, 0.0))
+    factory.name, factory.relative_to, factory.sdf, factory.clone_name = "c", "", "", "base"
+    assert not client.call(request, timeout_s=5.0).success

@@ -12,7 +12,8 @@ It owns a World and the thread that steps it, and offers (for world `<name>`):
   runs; `step` or `multi_step` N pauses and steps 1 or N steps; `reset.all`, `reset.model_only`
   or `reset.time_only` resets; `run_to_sim_time` runs until that time, then pauses;
 - `/world/<name>/create` (ros_gz_interfaces/srv/SpawnEntity): adds the URDF or SDF in `sdf`
-  (or the file `sdf_filename`) as `name` at `pose`;
+  (or the file `sdf_filename`) as `name` at `pose` (in the frame of model `relative_to`, or
+  the world's);
 - `/world/<name>/remove` (ros_gz_interfaces/srv/DeleteEntity): takes the model `entity.name`
   out (with its controller manager);
 - parameter `real_time_factor` (double, ≥ 0; 0 = as fast as possible), dynamic.
@@ -244,11 +245,16 @@ class WorldServer:
     def _on_create(self, request: Any, response: Any) -> Any:
         factory = request.entity_factory
         try:
+            if factory.clone_name:
+                raise SimError("cloning (clone_name) is not supported; give sdf or sdf_filename")
+            pose = _pose_from_msg(factory.pose)
+            if factory.relative_to not in ("", "world"):
+                pose = self.world.model_pose(factory.relative_to).compose(pose)
             self.spawn(
                 text=factory.sdf,
                 file=factory.sdf_filename,
                 name=factory.name,
-                pose=_pose_from_msg(factory.pose),
+                pose=pose,
                 allow_renaming=bool(factory.allow_renaming),
             )
             response.success = True
