@@ -136,3 +136,12 @@ def test_pub_expands_header_auto_and_stamp_now() -> None:
     nested = {"header": {"stamp": "now", "frame_id": "base"}}
     assert expand_stamps(store, "sensor_msgs/msg/JointState", nested) == [["header", "stamp"]]
     assert nested == {"header": {"stamp": {}, "frame_id": "base"}}
+
+
+def test_echo_summaries_and_flow_style(types) -> None:  # type: ignore[no-untyped-def]
+    msg = _joint_state(types, 3)
+    summary = _graph.message_to_yaml(msg, 128, no_arr=True)
+    assert "position: '<sequence type: double, length: 3>'" in summary
+    flow = _graph.message_to_yaml(msg, 128, flow_style=True)
+    assert flow.startswith("{header: {stamp: {sec: 3, nanosec: 4}, frame_id: base}, name: [j]")
+    assert _graph.message_to_yaml(np.arange(3.0), 2) == "- 0.0\n- 1.0\n- '...'\n"

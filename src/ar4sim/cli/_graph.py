@@ -140,6 +140,8 @@ def add_spin_time_argument(parser: argparse.ArgumentParser) -> None:
     """Add `--spin-time S`: how long a listing waits for discovery."""
     parser.add_argument(
         "--spin-time",
+        "--timeout",
+        dest="spin_time",
         metavar="S",
         type=positive_float,
         default=DEFAULT_SPIN_TIME_S,
@@ -364,12 +366,29 @@ def dump_yaml(data: Any) -> str:
     )
 
 
-def message_to_yaml(value: Any, truncate_length: int | None = None) -> str:
-    """Return a message (or a single field value) as the YAML text ros2 echo prints."""
+def message_to_yaml(
+    value: Any,
+    truncate_length: int | None = None,
+    *,
+    no_arr: bool = False,
+    no_str: bool = False,
+    flow_style: bool = False,
+) -> str:
+    """Return a message (or one field's value) as the YAML text ros2 echo prints.
+
+    `no_arr`/`no_str` replace a message's arrays/strings by a summary; `flow_style` writes
+    `{a: 1}` collections; a value that is not a message gets only the cutting.
+    """
     if _is_message(value):
         from ar4sim.msgs.yaml import to_yaml
 
-        return to_yaml(value, truncate_length=truncate_length)
+        return to_yaml(
+            value,
+            truncate_length=truncate_length,
+            no_arr=no_arr,
+            no_str=no_str,
+            flow_style=flow_style,
+        )
     return dump_yaml(to_plain(value, truncate_length))
 
 

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import sys
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -85,6 +87,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default=_graph.DEFAULT_TRUNCATE_LENGTH,
         help="cut strings and arrays after this many items (default: %(default)s)",
     )
+    p.add_argument("--no-arr", action="store_true", help="print arrays as a summary")
+    p.add_argument("--no-str", action="store_true", help="print strings as a summary")
+    p.add_argument("--flow-style", action="store_true", help="print collections as {a: 1}")
     _graph.add_timeout_argument(p, "a message (with messages flowing: how long to echo)")
     p.set_defaults(func=command(_echo, interrupted=EXIT_OK))
 
@@ -348,7 +353,18 @@ def _echo(args: argparse.Namespace) -> int:
         type_name = _topic_type(ctx, name, args.message_type, args.timeout)
         qos = _qos_from_args(args, ctx.graph.publishers(name))
         node = _graph.cli_node(ctx, "echo")
-        printer = _EchoPrinter(path, args.field, truncate, args.once)
+        printer = _EchoPrinter(
+            path,
+            args.field,
+            functools.partial(
+                _graph.message_to_yaml,
+                truncate_length=truncate,
+                no_arr=args.no_arr,
+                no_str=args.no_str,
+                flow_style=args.flow_style,
+            ),
+            args.once,
+        )
         node.create_subscription(type_name, name, printer.on_message, qos)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
@@ -377,13 +393,15 @@ class _EchoPrinter:
 
     path: list[str] | None
     spec: str | None
-    truncate_length: int | None
+    to_yaml: Callable[[Any], str]
     once: bool = False
     count: int = 0
     error: UsageError | None = None
 
     def on_message(self, msg: Any) -> None:
         """Print `msg`; a bad --field is kept for the main loop to report."""
+        import numpy as np
+
         if self.error is not None or (self.once and self.count):
             return
         value = msg
@@ -393,11 +411,11 @@ class _EchoPrinter:
             except UsageError as exc:
                 self.error = exc
                 return
-        if hasattr(value, "__msgtype__") or isinstance(value, list | tuple):
-            text = _graph.message_to_yaml(value, self.truncate_length)
+        if hasattr(value, "__msgtype__") or isinstance(value, list | tuple | np.ndarray):
+            text = self.to_yaml(value)
         else:
-            plain = _graph.to_plain(value, self.truncate_length)
-            text = _graph.dump_yaml(plain) if isinstance(plain, list) else f"{plain}\n"
+            # ros2 prints a single value as Python prints it, not as YAML.
+            text = f"{_graph.to_plain(value)}\n"
         sys.stdout.write(text + "---\n")
         sys.stdout.flush()
         self.count += 1
