@@ -40,10 +40,14 @@ def test_malformed_payloads_are_dropped_counted_and_survived(
         b"\x00\x01\x00\x00\xff\xff\xff\x7f",
         b"\x00\x01\x00\x00" + b"x" * 64,
     ]
+    raw = other.session.declare_publisher(sub.key)
+    deadline = time.monotonic() + 3
+    while not raw.matching_status.matching and time.monotonic() < deadline:
+        time.sleep(0.01)
     with caplog.at_level(logging.WARNING):
         for payload in garbage:
-            other.session.put(sub.key, payload, attachment=encode(1, bytes(16)))
-        other.session.put(sub.key, b"\x00\x01\x00\x00\x03\x00\x00\x00ok\x00")  # no attachment
+            raw.put(payload, attachment=encode(1, bytes(16)))
+        raw.put(b"\x00\x01\x00\x00\x03\x00\x00\x00ok\x00")  # no attachment
         assert _spin(executor, lambda: bool(got) and sub.dropped_malformed >= len(garbage))
     assert sub.dropped_malformed == len(garbage)
     assert got == ["ok"]

@@ -82,7 +82,7 @@ class Context:
         self.duplicate_node_names = 0
         self.graph = GraphView(domain_id)
         self.graph.add_listener(self._on_graph_change)
-        self.graph.start(self.session)
+        self.graph.start(self.session, joined=not self.holds_router)
         atexit.register(_close_at_exit, weakref.ref(self))
 
     # -- pieces nodes use ----------------------------------------------------------------------

@@ -19,6 +19,11 @@ from ar4sim.graph.qos import QoSProfile
 _ACTION_INFIX = "/_action/"
 _ACTION_SUFFIX = "/_action/feedback"
 _FEEDBACK_TYPE_SUFFIX = "_FeedbackMessage"
+_QUERY_TIMEOUT_S = 1.0
+_SETTLE_S = 0.2
+"""Longest a joining Context waits for its direct links before reading the graph."""
+_QUIET_S = 0.03
+"""A link set unchanged this long counts as settled."""
 
 
 @dataclass(frozen=True)
@@ -80,16 +85,40 @@ class GraphView:
         """Return the liveliness key this view watches."""
         return f"{PREFIX}/{self.domain_id}/**"
 
-    def start(self, session: Any, initial_timeout_s: float = 1.0) -> None:
-        """Watch the domain's tokens, and read the present ones before returning (as rmw does)."""
+    def start(self, session: Any, joined: bool = False) -> None:
+        """Watch the domain's tokens, and read the present ones before returning (as rmw does).
+
+        A process that `joined` another's router endpoint first waits for the direct links that
+        gossip brings (tokens of the other processes come over them), at most `_SETTLE_S`.
+        """
         self._subscriber = session.liveliness().declare_subscriber(
             self.key_expr, self._on_sample, history=True
         )
         # The subscriber's history arrives asynchronously; a query returns once all have
         # answered, so the graph is complete when the Context is.
-        for reply in session.liveliness().get(self.key_expr, timeout=initial_timeout_s):
+        self._read_present(session)
+        if joined and self._settle_links(session):
+            self._read_present(session)
+
+    def _read_present(self, session: Any) -> None:
+        for reply in session.liveliness().get(self.key_expr, timeout=_QUERY_TIMEOUT_S):
             if reply.ok is not None:
                 self._on_sample(reply.ok)
+
+    @staticmethod
+    def _settle_links(session: Any) -> bool:
+        """Wait until no new peer link appeared for a while; return whether any did."""
+        seen = {str(z) for z in session.info.peers_zid()}
+        changed = False
+        start = quiet_since = time.monotonic()
+        while time.monotonic() - start < _SETTLE_S and time.monotonic() - quiet_since < _QUIET_S:
+            time.sleep(0.005)
+            current = {str(z) for z in session.info.peers_zid()}
+            if current - seen:
+                seen |= current
+                changed = True
+                quiet_since = time.monotonic()
+        return changed
 
     def stop(self) -> None:
         """Stop watching."""
