@@ -122,3 +122,12 @@ def test_servo_moves_no_faster_than_the_urdf_velocity_limit(ar4_urdf: str) -> No
         fastest = max(fastest, abs(states["joint_1/velocity"].get_value()))
     assert fastest == pytest.approx(1.0472, abs=1e-4)  # reached, never exceeded
     assert states["joint_1/position"].get_value() == pytest.approx(2.5, abs=1e-4)
+
+
+def test_a_spawned_arm_can_be_moved_keeping_its_joints(ar4_urdf: str) -> None:
+    world = _empty_world()
+    world.spawn_urdf("/left_arm", ar4_urdf, Pose((-0.5, 0.0, 0.0)))
+    world.data.qpos[1] = 0.3
+    world.set_model_pose("/left_arm", Pose.from_xyz_rpy(0.0, 1.0, 0.2, 0.0, 0.0, 1.0))
+    assert world.model_pose("/left_arm").position == pytest.approx((0.0, 1.0, 0.2))
+    assert world.data.qpos[1] == pytest.approx(0.3)

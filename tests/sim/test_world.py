@@ -218,3 +218,20 @@ def test_removing_a_model_keeps_the_others_moving() -> None:
     assert world.step(10).ok
     with pytest.raises(SimError, match="no model 'ball'"):
         world.remove_model("ball")
+
+
+def test_set_model_pose_moves_free_and_fixed_models() -> None:
+    post = ("<model name='post'><static>true</static><link name='l'><collision name='c'>"
+            "<geometry><box><size>0.1 0.1 1</size></box></geometry></collision></link></model>")
+    world = World.from_sdf_text(_world_text(body=BALL + post, gravity="0 0 0"), environ={})
+    world.step(10)
+    target = Pose.from_xyz_rpy(1.0, 2.0, 3.0, 0.0, 0.0, 0.5)
+    world.set_model_pose("ball", target)
+    assert world.model_pose("ball").position == pytest.approx((1.0, 2.0, 3.0))
+    assert world.model_pose("ball").quaternion == pytest.approx(target.quaternion)
+    assert world.time_ns == 10_000_000
+    generation = world.generation
+    world.set_model_pose("post", Pose((0.0, -1.0, 0.5)))
+    assert world.generation == generation + 1
+    assert world.model_pose("post").position == pytest.approx((0.0, -1.0, 0.5))
+    assert world.model_pose("ball").position == pytest.approx((1.0, 2.0, 3.0))

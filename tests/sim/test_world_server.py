@@ -243,3 +243,18 @@ def test_spawn_relative_to_another_model(context: Context, server: WorldServer) 
     assert server.world.model_pose("on_top").position == pytest.approx((1.0, 0.5, 0.0))
     factory.name, factory.relative_to, factory.sdf, factory.clone_name = "c", "", "", "base"
     assert not client.call(request, timeout_s=5.0).success
+
+
+def test_set_pose_service_moves_a_model(context: Context, server: WorldServer) -> None:
+    server.spawn(text=BOX, name="crate")
+    probe = Node(context, "probe")
+    client = probe.create_client("ros_gz_interfaces/srv/SetEntityPose", "/world/default/set_pose")
+    assert client.wait_for_service(5.0)
+    request = context.store.new("ros_gz_interfaces/srv/SetEntityPose_Request")
+    request.entity.name = "crate"
+    request.pose.position.y = 2.0
+    request.pose.orientation.w = 1.0
+    assert client.call(request, timeout_s=5.0).success
+    assert server.world.model_pose("crate").position == pytest.approx((0.0, 2.0, 0.0))
+    request.entity.name = "nothing"
+    assert not client.call(request, timeout_s=5.0).success

@@ -353,6 +353,57 @@ class World:
             mujoco.mj_forward(self._model, self._data)
             return info
 
+    def set_model_pose(self, name: str, pose: Pose) -> None:
+        """Put model `name` at `pose` (world frame), at rest; the rest of the world keeps its state.
+
+        A free model is moved in the state; a model fixed to the world (a static model, a spawned
+        robot) is moved in the spec and recompiled.
+        """
+        import mujoco
+
+        with self.lock:
+            info = self.find_model(name)
+            T_world_body = pose.compose(info.T_canonical_model.inverse())
+            model, data = self._model, self._data
+            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, info.canonical_body)
+            joint = int(model.body_jntadr[body]) if body >= 0 else -1
+            if joint >= 0 and int(model.jnt_type[joint]) == int(mujoco.mjtJoint.mjJNT_FREE):
+                adr, dof = int(model.jnt_qposadr[joint]), int(model.jnt_dofadr[joint])
+                data.qpos[adr:adr + 3] = T_world_body.position
+                data.qpos[adr + 3:adr + 7] = T_world_body.quaternion
+                data.qvel[dof:dof + 6] = 0.0
+                mujoco.mj_forward(model, data)
+                return
+            spec_body = self.sdf.spec.body(info.canonical_body)
+            if spec_body is None:
+                raise SimError(f"model '{name}' has no body '{info.canonical_body}' to move")
+            frame = spec_body.frame
+            if frame is not None:
+                # A robot hangs from the frames it was attached with: move the innermost one.
+                T_frame_body = Pose.from_arrays(spec_body.pos, spec_body.quat)
+                T_world_outer = Pose()
+                outer = frame.frame
+                chain = []
+                while outer is not None:
+                    chain.append(Pose.from_arrays(outer.pos, outer.quat))
+                    outer = outer.frame
+                for T in reversed(chain):
+                    T_world_outer = T_world_outer.compose(T)
+                T_outer_frame = T_world_outer.inverse().compose(
+                    T_world_body.compose(T_frame_body.inverse())
+                )
+                frame.pos = list(T_outer_frame.position)
+                frame.quat = list(T_outer_frame.quaternion)
+            else:
+                spec_body.pos = list(T_world_body.position)
+                spec_body.quat = list(T_world_body.quaternion)
+            try:
+                self._model, self._data = self.sdf.spec.recompile(model, data)
+            except ValueError as exc:
+                raise SimError(f"cannot move '{name}': {exc}") from exc
+            self._generation += 1
+            mujoco.mj_forward(self._model, self._data)
+
     def remove_model(self, name: str) -> ModelInfo:
         """Take model `name` out of the world, keeping the state of everything else."""
         with self.lock:

@@ -16,6 +16,8 @@ It owns a World and the thread that steps it, and offers (for world `<name>`):
   the world's);
 - `/world/<name>/remove` (ros_gz_interfaces/srv/DeleteEntity): takes the model `entity.name`
   out (with its controller manager);
+- `/world/<name>/set_pose` (ros_gz_interfaces/srv/SetEntityPose): puts the model
+  `entity.name` at `pose`, at rest;
 - parameter `real_time_factor` (double, ≥ 0; 0 = as fast as possible), dynamic.
 
 A spawned robot whose URDF carries the gz_ros2_control plugin gets a controller manager in the
@@ -71,6 +73,11 @@ def remove_service(world_name: str) -> str:
     return f"/world/{world_name}/remove"
 
 
+def set_pose_service(world_name: str) -> str:
+    """Return the name of a world's service that moves models."""
+    return f"/world/{world_name}/set_pose"
+
+
 def pose_topic(world_name: str) -> str:
     """Return the name of a world's pose topic."""
     return f"/world/{world_name}/pose/info"
@@ -116,6 +123,9 @@ class WorldServer:
         )
         self.node.create_service(
             "ros_gz_interfaces/srv/DeleteEntity", remove_service(name), self._on_remove
+        )
+        self.node.create_service(
+            "ros_gz_interfaces/srv/SetEntityPose", set_pose_service(name), self._on_set_pose
         )
         self.node.declare_parameter("real_time_factor", float(world.real_time_factor))
         self.node.add_on_set_parameters_callback(self._on_parameters)
@@ -308,6 +318,16 @@ class WorldServer:
             response.success = True
         except SimError as exc:
             self.logger.error(f"cannot remove '{entity.name}': {exc}")
+            response.success = False
+        return response
+
+    def _on_set_pose(self, request: Any, response: Any) -> Any:
+        name = str(request.entity.name)
+        try:
+            self.world.set_model_pose(name, _pose_from_msg(request.pose))
+            response.success = True
+        except SimError as exc:
+            self.logger.error(f"cannot move '{name}': {exc}")
             response.success = False
         return response
 
