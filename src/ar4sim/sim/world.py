@@ -354,10 +354,10 @@ class World:
             return info
 
     def set_model_pose(self, name: str, pose: Pose) -> None:
-        """Put model `name` at `pose` (world frame), at rest; the rest of the world keeps its state.
+        """Put model `name` at `pose` (world frame); the rest of the world keeps its state.
 
-        A free model is moved in the state; a model fixed to the world (a static model, a spawned
-        robot) is moved in the spec and recompiled.
+        A free model is moved in the state and stopped; a model fixed to the world (a static
+        model, a spawned robot) is moved in the spec and recompiled, its joints as they were.
         """
         import mujoco
 

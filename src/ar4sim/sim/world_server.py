@@ -17,7 +17,7 @@ It owns a World and the thread that steps it, and offers (for world `<name>`):
 - `/world/<name>/remove` (ros_gz_interfaces/srv/DeleteEntity): takes the model `entity.name`
   out (with its controller manager);
 - `/world/<name>/set_pose` (ros_gz_interfaces/srv/SetEntityPose): puts the model
-  `entity.name` at `pose`, at rest;
+  `entity.name` at `pose` (a free model comes to rest there);
 - parameter `real_time_factor` (double, ≥ 0; 0 = as fast as possible), dynamic.
 
 A spawned robot whose URDF carries the gz_ros2_control plugin gets a controller manager in the
