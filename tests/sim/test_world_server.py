@@ -258,3 +258,12 @@ def test_set_pose_service_moves_a_model(context: Context, server: WorldServer) -
     assert server.world.model_pose("crate").position == pytest.approx((0.0, 2.0, 0.0))
     request.entity.name = "nothing"
     assert not client.call(request, timeout_s=5.0).success
+
+
+def test_real_time_factor_from_the_command_line(context: Context) -> None:
+    world = World.from_sdf_text("<sdf version='1.6'><world name='w'/></sdf>", environ={})
+    srv = WorldServer(context, world, cli_args=["--ros-args", "-p", "real_time_factor:=4.0"])
+    try:
+        assert world.real_time_factor == 4.0
+    finally:
+        srv.close()

@@ -127,7 +127,12 @@ class WorldServer:
         self.node.create_service(
             "ros_gz_interfaces/srv/SetEntityPose", set_pose_service(name), self._on_set_pose
         )
-        self.node.declare_parameter("real_time_factor", float(world.real_time_factor))
+        given = self.node.declare_parameter("real_time_factor", float(world.real_time_factor))
+        # `-p real_time_factor:=…` on the command line wins over the world file.
+        result = self._on_parameters([given])
+        if not result.successful:
+            self.node.destroy_node()
+            raise SimError(f"parameter real_time_factor: {result.reason}")
         self.node.add_on_set_parameters_callback(self._on_parameters)
         self._publish_hook = world.add_hook(
             HookStage.AFTER_STEP, self._after_step, "world server publishers"

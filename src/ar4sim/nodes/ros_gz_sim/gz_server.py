@@ -118,7 +118,11 @@ def main(run: RunContext) -> int:
                      hardware: dict[str, HardwareFactory]) -> Any:
         return _manager_node(run, urdf, config, parameters, hardware)
 
-    server = WorldServer(run.graph, world, cli_args=run.argv, make_manager=make_manager)
+    try:
+        server = WorldServer(run.graph, world, cli_args=run.argv, make_manager=make_manager)
+    except SimError as exc:
+        _LOG.error(str(exc))
+        return 1
     executor = MultiThreadedExecutor()
     executor.add_node(server.node)
     server.start(paused=not options.run)
