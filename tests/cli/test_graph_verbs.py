@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import re
 import signal
+import subprocess
+import sys
 from typing import Any
 
 import yaml
@@ -46,6 +48,16 @@ def test_service_call_without_a_server_times_out(cli: Cli) -> None:
     assert out.returncode == 1
     assert "waiting for service to become available..." in out.stdout
     assert out.stderr == "error: no server for /nobody appeared within 0.5 s\n"
+
+
+def test_service_call_reads_the_request_from_stdin(cli: Cli, peer: Background) -> None:
+    out = subprocess.run(
+        [sys.executable, "-m", "ar4sim", "service", "call", "/add_two_ints",
+         "example_interfaces/srv/AddTwoInts", "--stdin", "--timeout", "10"],
+        input="a: 40\nb: 2\n", env=cli.env, capture_output=True, text=True, timeout=30,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "example_interfaces.srv.AddTwoInts_Response(sum=42)" in out.stdout
 
 
 def test_service_call_with_a_bad_request_is_exit_2(cli: Cli) -> None:

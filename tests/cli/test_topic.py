@@ -58,6 +58,11 @@ def test_list_shows_the_topic_and_its_type(cli: Cli, talker: Background) -> None
     assert "/chatter [std_msgs/msg/String]" in typed.stdout.splitlines()
 
 
+def test_find_by_type(cli: Cli, talker: Background) -> None:
+    assert "/chatter" in cli.run("topic", "find", "std_msgs/msg/String").stdout.splitlines()
+    assert cli.run("topic", "find", "std_msgs/msg/Bool").stdout == ""
+
+
 def test_type_and_info(cli: Cli, talker: Background) -> None:
     assert cli.run("topic", "type", "/chatter").stdout == "std_msgs/msg/String\n"
     info = cli.run("topic", "info", "/chatter")

@@ -163,6 +163,23 @@ def add_verb_parsers(
     return sub
 
 
+def add_values_argument(parser: argparse.ArgumentParser, dest: str, example: str) -> None:
+    """Add the YAML VALUES positional (default '{}') and `--stdin`, which reads them instead."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(
+        dest, nargs="?", default="{}", help=f"values as YAML (e.g. '{example}'; default: {{}})"
+    )
+    group.add_argument("--stdin", action="store_true", help="read the values from stdin")
+
+
+def values_text(args: argparse.Namespace, dest: str) -> str:
+    """Return the YAML values the command line gave: the positional, or all of stdin."""
+    if args.stdin:
+        return sys.stdin.read()
+    text: str = getattr(args, dest)
+    return text
+
+
 # ----------------------------------------------------------------------------- graph
 
 

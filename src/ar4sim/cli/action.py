@@ -61,7 +61,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = verbs.add_parser("send_goal", help="send a goal and print its feedback and result")
     p.add_argument("action_name", help="action name (e.g. '/fibonacci')")
     p.add_argument("action_type", help="action type (e.g. 'example_interfaces/action/Fibonacci')")
-    p.add_argument("goal", nargs="?", default="{}", help="goal values as YAML (e.g. '{order: 5}')")
+    _graph.add_values_argument(p, "goal", "{order: 5}")
     p.add_argument("-f", "--feedback", action="store_true", help="print feedback messages")
     _graph.add_timeout_argument(p, "the server, and then for the result")
     p.set_defaults(func=command(_send_goal))
@@ -120,7 +120,7 @@ def _send_goal(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.action_name, "action")
     store = _graph.message_store()
     type_name = _graph.resolve_type(store, args.action_type, "action")
-    values = _graph.parse_values(args.goal, "GOAL")
+    values = _graph.parse_values(_graph.values_text(args, "goal"), "GOAL")
     goal = _graph.fill(store, f"{type_name}_Goal", values, "GOAL")
     with _graph.open_context() as ctx:
         from ar4sim.graph import ActionClient, SingleThreadedExecutor

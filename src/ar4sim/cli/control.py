@@ -25,43 +25,77 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
     def add(name: str, help_text: str, func: Any) -> argparse.ArgumentParser:
         p = verbs.add_parser(name, help=help_text)
-        p.add_argument("-c", "--controller-manager", default="/controller_manager",
-                       help="name of the controller manager node (default: %(default)s)")
+        p.add_argument(
+            "-c",
+            "--controller-manager",
+            default="/controller_manager",
+            help="name of the controller manager node (default: %(default)s)",
+        )
         _graph.add_timeout_argument(p, "the controller manager", default=DEFAULT_TIMEOUT_S)
         p.set_defaults(func=command(func))
         return p
 
-    p = add("list_controllers", "print the loaded controllers: name, type, state",
-            _list_controllers)
-    p.add_argument("-v", "--verbose", action="store_true",
-                   help="also print claimed and required interfaces")
-    add("list_controller_types", "print the controller types and their base classes",
-        _list_controller_types)
-    add("list_hardware_components", "print the hardware components and their interfaces",
-        _list_hardware_components)
-    add("list_hardware_interfaces", "print the command and state interfaces",
-        _list_hardware_interfaces)
-    p = add("load_controller", "load a controller (its type from the manager's parameters)",
-            _load_controller)
+    p = add(
+        "list_controllers", "print the loaded controllers: name, type, state", _list_controllers
+    )
+    p.add_argument(
+        "-v", "--verbose", action="store_true", help="also print claimed and required interfaces"
+    )
+    add(
+        "list_controller_types",
+        "print the controller types and their base classes",
+        _list_controller_types,
+    )
+    add(
+        "list_hardware_components",
+        "print the hardware components and their interfaces",
+        _list_hardware_components,
+    )
+    add(
+        "list_hardware_interfaces",
+        "print the command and state interfaces",
+        _list_hardware_interfaces,
+    )
+    p = add(
+        "load_controller",
+        "load a controller (its type from the manager's parameters)",
+        _load_controller,
+    )
     p.add_argument("controller_name")
-    p.add_argument("--set-state", choices=["inactive", "active"],
-                   help="then configure (inactive) or configure and activate (active)")
-    p = add("set_controller_state", "configure, activate or deactivate a controller",
-            _set_controller_state)
+    p.add_argument(
+        "--set-state",
+        choices=["inactive", "active"],
+        help="then configure (inactive) or configure and activate (active)",
+    )
+    p = add(
+        "set_controller_state",
+        "configure, activate or deactivate a controller",
+        _set_controller_state,
+    )
     p.add_argument("controller_name")
     p.add_argument("state", choices=["inactive", "active"])
-    p = add("switch_controllers", "activate and deactivate controllers in one switch",
-            _switch_controllers)
+    p = add(
+        "switch_controllers",
+        "activate and deactivate controllers in one switch",
+        _switch_controllers,
+    )
     p.add_argument("--activate", nargs="*", default=[], help="controllers to activate")
     p.add_argument("--deactivate", nargs="*", default=[], help="controllers to deactivate")
     p.add_argument("--strict", action="store_true", help="fail the whole switch on any error")
     p.add_argument("--activate-asap", action="store_true", help="switch in the next cycle")
-    p.add_argument("--switch-timeout", type=_graph.positive_float, default=5.0,
-                   help="seconds the switch may take (default: %(default)s)")
+    p.add_argument(
+        "--switch-timeout",
+        type=_graph.positive_float,
+        default=5.0,
+        help="seconds the switch may take (default: %(default)s)",
+    )
     p = add("unload_controller", "unload a controller", _unload_controller)
     p.add_argument("controller_name")
-    p = add("set_hardware_component_state", "move a hardware component through its lifecycle",
-            _set_hardware_component_state)
+    p = add(
+        "set_hardware_component_state",
+        "move a hardware component through its lifecycle",
+        _set_hardware_component_state,
+    )
     p.add_argument("hardware_component_name")
     p.add_argument("state", choices=["unconfigured", "inactive", "active", "finalized"])
 
@@ -79,7 +113,8 @@ def _call(ctx: Context, args: argparse.Namespace, service: str, **fields: Any) -
             raise WaitTimeoutError(
                 f"controller manager {manager} not found: no service "
                 f"{manager_service(manager, service)} within {args.timeout:g} s (is it running? "
-                "-c names it)")
+                "-c names it)"
+            )
         try:
             return client.call(client.new_request(**fields), timeout_s=args.timeout)
         except ServiceTimeoutError as exc:
@@ -116,7 +151,8 @@ def format_controllers(controllers: list[Any], verbose: bool = False) -> list[st
 
 def _interface_line(iface: Any, indent: str) -> str:
     flags = (" [available]" if iface.is_available else " [unavailable]") + (
-        " [claimed]" if iface.is_claimed else " [unclaimed]")
+        " [claimed]" if iface.is_claimed else " [unclaimed]"
+    )
     return f"{indent}{iface.name}{flags}"
 
 
@@ -163,13 +199,27 @@ def _list_hardware_interfaces(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _switch(ctx: Context, args: argparse.Namespace, activate: list[str],
-            deactivate: list[str], strict: bool, asap: bool, timeout_s: float) -> Any:
+def _switch(
+    ctx: Context,
+    args: argparse.Namespace,
+    activate: list[str],
+    deactivate: list[str],
+    strict: bool,
+    asap: bool,
+    timeout_s: float,
+) -> Any:
     from ar4sim.nodes.controller_manager.conversions import duration_msg
 
-    return _call(ctx, args, "switch_controller", activate_controllers=activate,
-                 deactivate_controllers=deactivate, strictness=2 if strict else 1,
-                 activate_asap=asap, timeout=duration_msg(_graph.message_store(), timeout_s))
+    return _call(
+        ctx,
+        args,
+        "switch_controller",
+        activate_controllers=activate,
+        deactivate_controllers=deactivate,
+        strictness=2 if strict else 1,
+        activate_asap=asap,
+        timeout=duration_msg(_graph.message_store(), timeout_s),
+    )
 
 
 def _state_of(ctx: Context, args: argparse.Namespace, name: str) -> str:
@@ -205,8 +255,10 @@ def _to_state(ctx: Context, args: argparse.Namespace, name: str, target: str) ->
 def _load_controller(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
         if not _call(ctx, args, "load_controller", name=args.controller_name).ok:
-            raise CommandFailedError(f"Error loading controller {args.controller_name}, check "
-                                     "the controller manager logs")
+            raise CommandFailedError(
+                f"Error loading controller {args.controller_name}, check "
+                "the controller manager logs"
+            )
         print_line(f"Successfully loaded controller {args.controller_name}")
         if args.set_state:
             _to_state(ctx, args, args.controller_name, args.set_state)
@@ -221,19 +273,29 @@ def _set_controller_state(args: argparse.Namespace) -> int:
 
 def _switch_controllers(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
-        response = _switch(ctx, args, args.activate, args.deactivate, args.strict,
-                           args.activate_asap, args.switch_timeout)
+        response = _switch(
+            ctx,
+            args,
+            args.activate,
+            args.deactivate,
+            args.strict,
+            args.activate_asap,
+            args.switch_timeout,
+        )
     if not response.ok:
-        raise CommandFailedError("Error switching controllers, check the controller manager "
-                                 f"logs: {getattr(response, 'message', '')}")
+        raise CommandFailedError(
+            "Error switching controllers, check the controller manager "
+            f"logs: {getattr(response, 'message', '')}"
+        )
     print_line("Successfully switched controllers")
     return EXIT_OK
 
 
 def _unload_controller(args: argparse.Namespace) -> int:
     if not _with_graph(args, "unload_controller", name=args.controller_name).ok:
-        raise CommandFailedError(f"Error unloading controller {args.controller_name}, check "
-                                 "the controller manager logs")
+        raise CommandFailedError(
+            f"Error unloading controller {args.controller_name}, check the controller manager logs"
+        )
     print_line(f"Successfully unloaded controller {args.controller_name}")
     return EXIT_OK
 
@@ -241,11 +303,13 @@ def _unload_controller(args: argparse.Namespace) -> int:
 def _set_hardware_component_state(args: argparse.Namespace) -> int:
     store = _graph.message_store()
     target = store.new("lifecycle_msgs/msg/State", label=args.state)
-    response = _with_graph(args, "set_hardware_component_state",
-                           name=args.hardware_component_name, target_state=target)
+    response = _with_graph(
+        args, "set_hardware_component_state", name=args.hardware_component_name, target_state=target
+    )
     if not response.ok:
         raise CommandFailedError(
             f"Error setting {args.hardware_component_name} to {args.state}: it is "
-            f"{response.state.label or 'unknown'} (check the controller manager logs)")
+            f"{response.state.label or 'unknown'} (check the controller manager logs)"
+        )
     print_line(f"Successfully set {args.hardware_component_name} to state {args.state}")
     return EXIT_OK

@@ -23,9 +23,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.set_defaults(func=command(_list))
 
     p = verbs.add_parser("show", help="print an interface definition, nested types expanded")
-    p.add_argument(
-        "type", help="type (e.g. 'std_msgs/msg/Header'); '-' reads it from stdin"
-    )
+    p.add_argument("type", help="type (e.g. 'std_msgs/msg/Header'); '-' reads it from stdin")
     comments = p.add_mutually_exclusive_group()
     comments.add_argument(
         "--all-comments",

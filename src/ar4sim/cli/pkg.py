@@ -100,8 +100,9 @@ def _xml(args: argparse.Namespace) -> int:
     except PackageNotFoundError as exc:
         return _not_found(exc)
     if not path.is_file():
-        print(f"package '{args.package_name}' has no package.xml (looked for {path})",
-              file=sys.stderr)
+        print(
+            f"package '{args.package_name}' has no package.xml (looked for {path})", file=sys.stderr
+        )
         return 1
     text = path.read_text(encoding="utf-8")
     if args.tag is None:

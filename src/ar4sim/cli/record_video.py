@@ -16,10 +16,16 @@ from ar4sim.cli.snapshot import add_picture_arguments, camera_of
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `record-video` verb."""
     parser = sub.add_parser("record-video", help="write an MP4 of the running world")
-    parser.add_argument("--duration", type=_graph.positive_float, required=True, metavar="S",
-                        help="seconds of wall time to record")
-    parser.add_argument("--fps", type=_graph.positive_float, default=30.0,
-                        help="frames per second (default: 30)")
+    parser.add_argument(
+        "--duration",
+        type=_graph.positive_float,
+        required=True,
+        metavar="S",
+        help="seconds of wall time to record",
+    )
+    parser.add_argument(
+        "--fps", type=_graph.positive_float, default=30.0, help="frames per second (default: 30)"
+    )
     add_picture_arguments(parser)
     parser.set_defaults(width=640, height=480)
     parser.add_argument("-o", "--output", required=True, help="the MP4 file to write")
@@ -32,8 +38,9 @@ def _record(args: argparse.Namespace) -> int:
     from ar4sim.viewer.remote_world import RemoteWorld, choose_world
 
     if args.width % 2 or args.height % 2:
-        raise _graph.UsageError(f"an MP4 needs an even width and height, got "
-                                f"{args.width}x{args.height}")
+        raise _graph.UsageError(
+            f"an MP4 needs an even width and height, got {args.width}x{args.height}"
+        )
     timeout = 10.0 if args.timeout is None else float(args.timeout)
     camera = camera_of(args)
     frames = max(1, round(args.duration * args.fps))
@@ -63,6 +70,8 @@ def _record(args: argparse.Namespace) -> int:
         except (ViewerError, RenderError) as exc:
             raise _graph.CommandFailedError(str(exc)) from exc
     seconds = (world.sim_time_ns - start_ns) / 1e9
-    _graph.print_line(f"wrote {args.output} ({frames} frames at {args.fps:g} fps, "
-                      f"{args.width}x{args.height}, {seconds:.2f} s of world '{name}')")
+    _graph.print_line(
+        f"wrote {args.output} ({frames} frames at {args.fps:g} fps, "
+        f"{args.width}x{args.height}, {seconds:.2f} s of world '{name}')"
+    )
     return 0

@@ -33,12 +33,19 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     _graph.add_timeout_argument(p, "the service", default=_graph.DEFAULT_SPIN_TIME_S)
     p.set_defaults(func=command(_type))
 
+    p = verbs.add_parser("find", help="print the services of a service type")
+    p.add_argument("service_type", help="service type (e.g. 'std_srvs/srv/Trigger')")
+    p.add_argument("-c", "--count-services", action="store_true", help="print only how many")
+    p.add_argument(
+        "--include-hidden-services", action="store_true", help="find hidden services too"
+    )
+    _graph.add_spin_time_argument(p)
+    p.set_defaults(func=command(_find))
+
     p = verbs.add_parser("call", help="call a service and print its response")
     p.add_argument("service_name", help="service name (e.g. '/add_two_ints')")
     p.add_argument("service_type", help="service type (e.g. 'example_interfaces/srv/AddTwoInts')")
-    p.add_argument(
-        "values", nargs="?", default="{}", help="request values as YAML (e.g. '{a: 1, b: 2}')"
-    )
+    _graph.add_values_argument(p, "values", "{a: 1, b: 2}")
     p.add_argument(
         "-r", "--rate", type=_graph.positive_float, default=None, help="repeat the call at N Hz"
     )
@@ -67,6 +74,19 @@ def _list(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _find(args: argparse.Namespace) -> int:
+    with _graph.open_context() as ctx:
+        _graph.settle(args.spin_time)
+        services = service_names_and_types(ctx, args.include_hidden_services)
+    found = [name for name, types in services if args.service_type in types]
+    if args.count_services:
+        print_line(str(len(found)))
+        return EXIT_OK
+    for name in found:
+        print_line(name)
+    return EXIT_OK
+
+
 def _type(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.service_name, "service")
 
@@ -92,7 +112,7 @@ def _call(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.service_name, "service")
     store = _graph.message_store()
     type_name = _graph.resolve_type(store, args.service_type, "srv")
-    values = _graph.parse_values(args.values, "VALUES")
+    values = _graph.parse_values(_graph.values_text(args, "values"), "VALUES")
     request = _graph.fill(store, f"{type_name}_Request", values, "VALUES")
     period_s = None if args.rate is None else 1.0 / args.rate
     with _graph.open_context() as ctx:

@@ -18,16 +18,24 @@ if TYPE_CHECKING:
 def add_picture_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the camera, size, world and timeout arguments a picture or a video takes."""
     view = parser.add_mutually_exclusive_group()
-    view.add_argument("--camera", metavar="NAME",
-                      help="a camera of the world (default: the world file's GUI camera)")
-    view.add_argument("--pose", type=float, nargs=6, metavar=("X", "Y", "Z", "ROLL", "PITCH",
-                                                              "YAW"),
-                      help="place the camera at X Y Z (m), turned by ROLL PITCH YAW (rad); it "
-                           "looks along its x axis, as Gazebo's cameras do")
+    view.add_argument(
+        "--camera",
+        metavar="NAME",
+        help="a camera of the world (default: the world file's GUI camera)",
+    )
+    view.add_argument(
+        "--pose",
+        type=float,
+        nargs=6,
+        metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
+        help="place the camera at X Y Z (m), turned by ROLL PITCH YAW (rad); it "
+        "looks along its x axis, as Gazebo's cameras do",
+    )
     parser.add_argument("--width", type=_graph.positive_int, default=1280, help="pixels")
     parser.add_argument("--height", type=_graph.positive_int, default=720, help="pixels")
-    parser.add_argument("--world", default=None,
-                        help="the world to draw (default: the only one running)")
+    parser.add_argument(
+        "--world", default=None, help="the world to draw (default: the only one running)"
+    )
     _graph.add_timeout_argument(parser, "the world and its answer", 10.0)
 
 
@@ -64,6 +72,8 @@ def _snapshot(args: argparse.Namespace) -> int:
                 path = write_png(args.output, renderer.render(world.data, camera_of(args)))
         except (ViewerError, RenderError) as exc:
             raise _graph.CommandFailedError(str(exc)) from exc
-    _graph.print_line(f"wrote {path} ({args.width}x{args.height}, world '{name}' at "
-                      f"t={world.sim_time_ns / 1e9:.3f} s)")
+    _graph.print_line(
+        f"wrote {path} ({args.width}x{args.height}, world '{name}' at "
+        f"t={world.sim_time_ns / 1e9:.3f} s)"
+    )
     return 0

@@ -69,6 +69,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     _graph.add_timeout_argument(p, "the topic", default=_graph.DEFAULT_SPIN_TIME_S)
     p.set_defaults(func=command(_type))
 
+    p = verbs.add_parser("find", help="print the topics of a message type")
+    p.add_argument("topic_type", help="message type (e.g. 'sensor_msgs/msg/JointState')")
+    p.add_argument("-c", "--count-topics", action="store_true", help="print only how many")
+    p.add_argument("--include-hidden-topics", action="store_true", help="find hidden topics too")
+    _graph.add_spin_time_argument(p)
+    p.set_defaults(func=command(_find))
+
     p = verbs.add_parser("echo", help="print the messages of a topic as YAML")
     p.add_argument("topic_name", help="topic name (e.g. '/chatter')")
     p.add_argument(
@@ -96,9 +103,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = verbs.add_parser("pub", help="publish a message, once or at a rate")
     p.add_argument("topic_name", help="topic name (e.g. '/chatter')")
     p.add_argument("message_type", help="message type (e.g. 'std_msgs/msg/String')")
-    p.add_argument(
-        "values", nargs="?", default="{}", help="field values as YAML (e.g. '{data: hi}')"
-    )
+    _graph.add_values_argument(p, "values", "{data: hi}")
     p.add_argument("-r", "--rate", type=_graph.positive_float, default=1.0, help="Hz (default: 1)")
     p.add_argument(
         "-p", "--print", type=int, default=1, metavar="N", help="print every N-th message"
@@ -238,6 +243,18 @@ def _list(args: argparse.Namespace) -> int:
         return EXIT_OK
     for name, types in topics:
         print_line(f"{name} [{', '.join(types)}]" if args.show_types else name)
+    return EXIT_OK
+
+
+def _find(args: argparse.Namespace) -> int:
+    with _graph.open_context() as ctx:
+        _graph.settle(args.spin_time)
+        found = [n for n, t in _topics(ctx, args.include_hidden_topics) if args.topic_type in t]
+    if args.count_topics:
+        print_line(str(len(found)))
+        return EXIT_OK
+    for name in found:
+        print_line(name)
     return EXIT_OK
 
 
@@ -425,7 +442,7 @@ def _pub(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.topic_name)
     store = _graph.message_store()
     type_name = _graph.resolve_type(store, args.message_type, "msg")
-    values = _graph.parse_values(args.values, "VALUES")
+    values = _graph.parse_values(_graph.values_text(args, "values"), "VALUES")
     stamps = expand_stamps(store, type_name, values)
     msg = _graph.fill(store, type_name, values, "VALUES")
     times = 1 if args.once else args.times
