@@ -608,7 +608,7 @@ class _Loader:
         if math.isfinite(lower) and math.isfinite(upper) and lower < upper:
             joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
             # A spec made elsewhere may still read angles in degrees, MuJoCo's default.
-            to_unit = math.degrees if kind != "prismatic" and body_spec_degrees(body) else float
+            to_unit = math.degrees if kind != "prismatic" and _reads_degrees(body) else float
             joint.range = [to_unit(lower), to_unit(upper)]
 
     def fill_link(
@@ -746,7 +746,7 @@ class _Loader:
         geom.meshname = name
 
 
-def body_spec_degrees(body: mujoco.MjsBody) -> bool:
+def _reads_degrees(body: mujoco.MjsBody) -> bool:
     """Return whether the spec holding `body` reads angles in degrees."""
     return bool(body.compiler.degree)
 
