@@ -4,9 +4,30 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv run test lint typecheck pytest bench clean
+.PHONY: venv system-deps test-deps run test lint typecheck pytest bench clean
 
-venv: $(STAMP)
+# Debian packages: offscreen rendering (EGL on Mesa, OSMesa) for every run; a browser and a
+# virtual display for the viewer's tests. Installed where missing when root, else the apt-get
+# line is printed.
+SYSTEM_PACKAGES := libegl1 libgl1-mesa-dri libosmesa6
+TEST_PACKAGES := chromium xvfb
+define apt_install
+	@missing=""; command -v dpkg >/dev/null || exit 0; \
+	for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	[ -z "$$missing" ] && exit 0; \
+	if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	else echo "missing system packages:$$missing; install with: sudo apt-get install -y$$missing"; fi
+endef
+
+system-deps:
+	$(call apt_install,$(SYSTEM_PACKAGES))
+
+test-deps:
+	$(call apt_install,$(TEST_PACKAGES))
+
+venv: system-deps $(STAMP)
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -23,7 +44,7 @@ lint: venv
 typecheck: venv
 	$(BIN)/mypy
 
-pytest: venv
+pytest: venv test-deps
 	$(BIN)/pytest -q
 
 test: lint typecheck pytest
