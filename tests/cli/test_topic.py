@@ -77,7 +77,7 @@ def test_type_and_info(cli: Cli, talker: Background) -> None:
 
 
 def test_hz_reports_about_ten_hz(cli: Cli, talker: Background) -> None:
-    out = cli.run("topic", "hz", "/chatter", "--timeout", "3.5")
+    out = cli.run("topic", "hz", "/chatter", "--timeout", "2.5")
     assert out.returncode == 0, out.stderr
     rates = [float(r) for r in re.findall(r"^average rate: (\d+\.\d{3})$", out.stdout, re.M)]
     assert rates, out.stdout

@@ -625,6 +625,6 @@ def _hz(args: argparse.Namespace) -> int:
     if not heard:
         raise WaitTimeoutError(
             f"no rate on {name} could be measured within {float(args.timeout or 0.0)} s"
-            " (it takes two messages a second apart)"
+            " (a report needs about a second of messages)"
         )
     return EXIT_OK
