@@ -55,6 +55,7 @@ class StandInArm:
         self._t0 = 0.0
         self._duration = 0.0
         self.goals: list[dict[str, float]] = []
+        self.trajectories: list[list[tuple[list[float], float]]] = []
         self.gripper_goals: list[float] = []
         self.joint_pub = self.node.create_publisher("sensor_msgs/msg/JointState",
                                                     "joint_states", 10)
@@ -82,6 +83,10 @@ class StandInArm:
             self._target.update(zip(trajectory.joint_names, point.positions, strict=True))
             self._t0, self._duration = time.monotonic(), duration
             self.goals.append(dict(zip(trajectory.joint_names, point.positions, strict=True)))
+            self.trajectories.append([
+                ([float(v) for v in p.positions],
+                 p.time_from_start.sec + p.time_from_start.nanosec * 1e-9)
+                for p in trajectory.points])
         handle.succeed()
         return self.store.new("control_msgs/action/FollowJointTrajectory_Result", error_code=0)
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from ar4sim.viewer.arm_commands import ArmCommands
 from ar4sim.viewer.arm_panel import ArmPanel
+from ar4sim.viewer.demo_motion import DemoMotion
 from ar4sim.viewer.errors import ViewerError
 from ar4sim.viewer.graph_feed import GraphFeed, RobotFeed, model_for
 from ar4sim.viewer.robot_visuals import RobotVisuals, robot_visuals
@@ -32,7 +33,10 @@ MODEL_AXES_LENGTH_M = 0.1
 
 @dataclass(frozen=True)
 class ViewerOptions:
-    """How the page is served: address, port (next free one if taken), loop rate, first look."""
+    """How the page is served: address, port (next free one if taken), loop rate, first look.
+
+    `demo_motion` sends every arm a short scripted wave once its trajectory controller is up.
+    """
 
     host: str = "127.0.0.1"
     port: int = 8080
@@ -41,6 +45,7 @@ class ViewerOptions:
     show_axes: bool = False
     camera_position: tuple[float, float, float] = (0.0, -1.9, 1.1)
     camera_look_at: tuple[float, float, float] = (0.0, 0.0, 0.3)
+    demo_motion: bool = False
 
     def __post_init__(self) -> None:
         if not 1 <= self.port <= 65535:
@@ -89,6 +94,7 @@ class Viewer:
                 f"cannot serve the page on {self.options.host}:{self.options.port}: {exc}"
             ) from exc
         self.stats = LoopStats()
+        self.demo = DemoMotion() if self.options.demo_motion else None
         self._robots: dict[str, _Robot] = {}
         self._models: dict[str, Any] = {}
         self._setup_scene()
@@ -162,7 +168,7 @@ class Viewer:
         # One batch per tick, so the browser never shows half an update.
         with self.server.atomic():
             poses = self.feed.model_poses()
-            for feed in self.feed.robots():
+            for index, feed in enumerate(self.feed.robots()):
                 robot = self._robots.get(feed.namespace)
                 stale = robot is None or robot.version != feed.description_version
                 if feed.description and stale:
@@ -177,6 +183,8 @@ class Viewer:
                 sent += robot.drawing.set_link_poses(links)
                 T_root_ee = links.get(robot.visuals.end_effector)
                 robot.panel.tick(None if T_root_ee is None else T_world_root @ T_root_ee)
+                if self.demo is not None:
+                    self.demo.tick(index, robot.panel.commands, feed.controllers)
             sent += self._place_models(poses)
         self.stats.ticks += 1
         self.stats.busy_ticks += int(sent > 0)

@@ -7,7 +7,6 @@ and never raises: each method returns a line saying what happened, for the arm's
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -80,20 +79,27 @@ class ArmCommands:
     def send_joint_goal(self, controllers: Sequence[ControllerRow], joints: Sequence[str],
                         positions: Sequence[float], duration_s: float) -> str:
         """Send a one-point trajectory to `positions` (rad or m) reached after `duration_s`."""
+        return self.send_trajectory(controllers, joints, [(positions, duration_s)])
+
+    def send_trajectory(self, controllers: Sequence[ControllerRow], joints: Sequence[str],
+                        points: Sequence[tuple[Sequence[float], float]]) -> str:
+        """Send a trajectory through `points`: (positions in rad or m, time from start in s)."""
         action = self.trajectory_action(controllers)
         client = self._client(TRAJECTORY_ACTION, action)
         if not client.server_is_ready():
             return f"no action server {action}"
         store = self.store
-        sec = int(duration_s)
-        point = store.new(
-            "trajectory_msgs/msg/JointTrajectoryPoint",
-            positions=[float(p) for p in positions],
-            time_from_start=store.new("builtin_interfaces/msg/Duration", sec=sec,
-                                      nanosec=int(round((duration_s - sec) * 1e9))),
-        )
+        messages = []
+        for positions, at_s in points:
+            sec = int(at_s)
+            messages.append(store.new(
+                "trajectory_msgs/msg/JointTrajectoryPoint",
+                positions=[float(p) for p in positions],
+                time_from_start=store.new("builtin_interfaces/msg/Duration", sec=sec,
+                                          nanosec=int(round((at_s - sec) * 1e9))),
+            ))
         trajectory = store.new("trajectory_msgs/msg/JointTrajectory",
-                               joint_names=list(joints), points=[point])
+                               joint_names=list(joints), points=messages)
         goal = store.new(f"{TRAJECTORY_ACTION}_Goal", trajectory=trajectory)
         return self._send(client, goal, action)
 
@@ -117,7 +123,3 @@ class ArmCommands:
             return f"{action}: {type(exc).__name__}: {exc}"
         return f"goal sent to {action}"
 
-
-def finite(values: Sequence[float]) -> bool:
-    """Return True when every value is a finite number."""
-    return all(math.isfinite(v) for v in values)

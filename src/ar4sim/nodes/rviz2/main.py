@@ -3,7 +3,8 @@
 Arguments (before `--ros-args`): `-d/--display-config FILE` is accepted for RViz launch files
 and not read (the page shows every robot of the graph without one); `--host ADDRESS` (default
 127.0.0.1; `0.0.0.0` opens the page to other machines), `--port N` (default 8080, or the next
-free one), `--rate HZ` (updates per second, default 60).
+free one), `--rate HZ` (updates per second, default 60), `--demo-motion` (a short scripted wave
+of every arm once its trajectory controller is active, so that a new user sees them move).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--host", default=os.environ.get(HOST_ENV, "127.0.0.1"))
     parser.add_argument("--port", type=int, default=int(os.environ.get(PORT_ENV, "8080")))
     parser.add_argument("--rate", type=float, default=60.0)
+    parser.add_argument("--demo-motion", action="store_true")
     return parser.parse_args(own)
 
 
@@ -49,7 +51,9 @@ def main(run: RunContext) -> int:
     try:
         args = parse_args(run.argv)
         viewer = Viewer(run.graph, ViewerOptions(host=args.host, port=args.port,
-                                                 rate_hz=args.rate), cli_args=run.argv)
+                                                 rate_hz=args.rate,
+                                                 demo_motion=args.demo_motion),
+                        cli_args=run.argv)
     except (Rviz2ArgsError, ViewerError, ValueError) as exc:
         _LOG.error(str(exc))
         return 2
