@@ -1,4 +1,4 @@
-"""A world server with two AR4 arms and its scene service, as a process of its own.
+"""A world server (with its scene service) holding two AR4 arms, as a process of its own.
 
 Run as a script: prints `ready` once serving, moves the left arm's joint_1 to 1.0 rad when a
 line `turn` arrives on stdin, and stops at end of input.
@@ -13,7 +13,6 @@ from ar4sim.description.xacro import process_xacro
 from ar4sim.graph import Context, MultiThreadedExecutor
 from ar4sim.packages.index import get_package_share_directory
 from ar4sim.sim.pose import Pose
-from ar4sim.sim.scene_service import serve_scene
 from ar4sim.sim.world import World
 from ar4sim.sim.world_server import WorldServer
 
@@ -29,7 +28,6 @@ def main() -> None:
     world.spawn_urdf("/right_arm", urdf, Pose((0.5, 0.0, 0.0)))
     context = Context()
     server = WorldServer(context, world)
-    serve_scene(server.node, world)
     executor = MultiThreadedExecutor(num_threads=2)
     executor.add_node(server.node)
     thread = threading.Thread(target=executor.spin, daemon=True)

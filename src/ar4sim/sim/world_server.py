@@ -42,6 +42,7 @@ from ar4sim.sim.ros2_control_plugin import (
     detach_controller_manager,
     find_plugin,
 )
+from ar4sim.sim.scene_service import serve_scene
 from ar4sim.sim.sdf import ModelInfo
 from ar4sim.sim.world import NS_PER_S, HookStage, StepStatus, World
 
@@ -127,6 +128,8 @@ class WorldServer:
         self.node.create_service(
             "ros_gz_interfaces/srv/SetEntityPose", set_pose_service(name), self._on_set_pose
         )
+        # Other processes draw the world from this (ar4sim snapshot, record-video).
+        self.scene = serve_scene(self.node, world)
         given = self.node.declare_parameter("real_time_factor", float(world.real_time_factor))
         # `-p real_time_factor:=…` on the command line wins over the world file.
         result = self._on_parameters([given])

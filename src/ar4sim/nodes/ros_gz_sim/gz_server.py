@@ -47,6 +47,7 @@ class ServerOptions:
     run: bool
     verbosity: int
     iterations: int
+    server_only: bool = False
 
 
 class _Parser(argparse.ArgumentParser):
@@ -72,7 +73,7 @@ def parse_gz_args(argv: list[str]) -> ServerOptions:
                           "without a GUI (use the viewer for pictures)")
     if args.iterations < 0:
         raise GzArgsError("gz_server: --iterations must be >= 0")
-    return ServerOptions(args.world, args.r, args.verbose, args.iterations)
+    return ServerOptions(args.world, args.r, args.verbose, args.iterations, args.s)
 
 
 def resolve_world(name: str, environ: dict[str, str] | None = None) -> Path | None:
@@ -126,6 +127,10 @@ def main(run: RunContext) -> int:
     executor = MultiThreadedExecutor()
     executor.add_node(server.node)
     server.start(paused=not options.run)
+    from ar4sim.viewer.gazebo_window import open_gazebo_window
+
+    # `gz sim` without -s opens its window: MuJoCo's viewer, where there is a display.
+    window = open_gazebo_window(world, options.server_only)
     _LOG.info("world '%s' %s (step %.4f s, real-time factor %s)", world.name,
               "running" if options.run else "paused", world.step_size_s, world.real_time_factor)
     try:
@@ -134,6 +139,8 @@ def main(run: RunContext) -> int:
             if options.iterations and world.time_ns >= options.iterations * world.step_ns:
                 break
     finally:
+        if window is not None:
+            window.close()
         server.close()
         for robot in server.robots:
             robot.owner.shutdown()
