@@ -19,8 +19,10 @@ from ar4sim.graph import (
     GoalResponse,
     MultiThreadedExecutor,
     Node,
+    ParameterDescriptor,
     ReentrantCallbackGroup,
 )
+from ar4sim.graph.parameters import IntegerRange
 from ar4sim.msgs import default_store
 
 
@@ -31,7 +33,11 @@ def main() -> int:
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     with Context() as ctx:
         node = Node(ctx, "cli_peer", namespace="/demo")
-        node.declare_parameter("rate", 10)
+        node.declare_parameter(
+            "rate",
+            10,
+            ParameterDescriptor(description="loop rate in Hz", integer_range=IntegerRange(1, 100)),
+        )
         node.declare_parameter("label", "peer")
         node.declare_parameter("gains.kp", 1.5)
         node.declare_parameter("flags", [True, False])

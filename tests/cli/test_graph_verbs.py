@@ -147,7 +147,8 @@ def test_send_goal_with_an_unknown_goal_field_is_exit_2(cli: Cli) -> None:
     assert "no such field; valid fields: order" in out.stderr
 
 
-def test_action_list_and_info(cli: Cli, peer: Background) -> None:
+def test_action_list_type_and_info(cli: Cli, peer: Background) -> None:
+    assert cli.run("action", "type", "/fibonacci").stdout == "example_interfaces/action/Fibonacci\n"
     assert (
         "/fibonacci [example_interfaces/action/Fibonacci]"
         in cli.run("action", "list", "-t").stdout.splitlines()
@@ -196,6 +197,27 @@ def test_param_list_get_set_dump(cli: Cli, peer: Background) -> None:
     params = dumped["/demo/cli_peer"]["ros__parameters"]
     assert params["rate"] == 10 and params["gains"] == {"kp": 1.5}
     assert params["flags"] == [True, False] and params["label"] == "robot"
+
+
+def test_param_describe(cli: Cli, peer: Background) -> None:
+    out = cli.run("param", "describe", "/demo/cli_peer", "rate")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines() == [
+        "Parameter name: rate",
+        "  Type: integer",
+        "  Description: loop rate in Hz",
+        "  Constraints:",
+        "    Min value: 1",
+        "    Max value: 100",
+    ]
+    unknown = cli.run("param", "describe", "/demo/cli_peer", "rate", "nope")
+    assert unknown.returncode == 1 and "parameter(s) nope not declared" in unknown.stderr
+
+
+def test_param_set_out_of_range_is_refused(cli: Cli, peer: Background) -> None:
+    out = cli.run("param", "set", "/demo/cli_peer", "rate", "1000")
+    assert out.returncode == 1
+    assert out.stderr.startswith("Setting parameter failed")
 
 
 def test_param_set_of_the_wrong_type_fails(cli: Cli, peer: Background) -> None:

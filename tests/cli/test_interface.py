@@ -89,3 +89,17 @@ def test_a_part_of_a_service_points_at_the_service() -> None:
     out = _run("show", "example_interfaces/srv/AddTwoInts_Request")
     assert out.returncode == 2
     assert "`ar4sim interface show example_interfaces/srv/AddTwoInts`" in out.stderr
+
+
+def test_packages_package_and_proto() -> None:
+    assert "example_interfaces" in _run("packages", "-a").stdout.splitlines()
+    assert _run("package", "example_interfaces", "-s").stdout == (
+        "example_interfaces/srv/AddTwoInts\nexample_interfaces/srv/SetBool\n"
+        "example_interfaces/srv/Trigger\n"
+    )
+    unknown = _run("package", "nope")
+    assert unknown.returncode == 1 and "unknown package 'nope'" in unknown.stderr
+    assert _run("proto", "example_interfaces/action/Fibonacci").stdout == '"order: 0\n"\n'
+    assert _run("proto", "example_interfaces/srv/AddTwoInts", "--no-quotes").stdout == (
+        "a: 0\nb: 0\n\n"
+    )

@@ -58,6 +58,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     _graph.add_spin_time_argument(p)
     p.set_defaults(func=command(_info))
 
+    p = verbs.add_parser("type", help="print an action's type")
+    p.add_argument("action_name", help="action name (e.g. '/fibonacci')")
+    _graph.add_timeout_argument(p, "the action", default=_graph.DEFAULT_SPIN_TIME_S)
+    p.set_defaults(func=command(_type))
+
     p = verbs.add_parser("send_goal", help="send a goal and print its feedback and result")
     p.add_argument("action_name", help="action name (e.g. '/fibonacci')")
     p.add_argument("action_type", help="action type (e.g. 'example_interfaces/action/Fibonacci')")
@@ -76,6 +81,22 @@ def _list(args: argparse.Namespace) -> int:
         return EXIT_OK
     for name, types in actions:
         print_line(f"{name} [{', '.join(types)}]" if args.show_types else name)
+    return EXIT_OK
+
+
+def _type(args: argparse.Namespace) -> int:
+    name = _graph.absolute_name(args.action_name, "action")
+    with _graph.open_context() as ctx:
+        try:
+            types = _graph.wait_until(
+                lambda: ctx.graph.actions().get(name), args.timeout, f"action {name}"
+            )
+        except WaitTimeoutError:
+            raise CommandFailedError(
+                f"unknown action '{name}' (`ar4sim action list` lists them)"
+            ) from None
+    for type_name in types:
+        print_line(type_name)
     return EXIT_OK
 
 

@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ar4sim.cli import _graph
-from ar4sim.cli._graph import EXIT_OK, UsageError, command, print_line
+from ar4sim.cli._graph import EXIT_OK, CommandFailedError, UsageError, command, print_line
 
 _SECTIONS = (("msg", "Messages"), ("srv", "Services"), ("action", "Actions"))
 
@@ -17,10 +17,22 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     verbs = _graph.add_verb_parsers(parser, "interface_verb")
 
     p = verbs.add_parser("list", help="print every message, service and action type")
-    p.add_argument("-m", "--only-msgs", action="store_true", help="print only message types")
-    p.add_argument("-s", "--only-srvs", action="store_true", help="print only service types")
-    p.add_argument("-a", "--only-actions", action="store_true", help="print only action types")
+    _add_kind_filters(p)
     p.set_defaults(func=command(_list))
+
+    p = verbs.add_parser("packages", help="print the packages that hold interfaces")
+    _add_kind_filters(p)
+    p.set_defaults(func=command(_packages))
+
+    p = verbs.add_parser("package", help="print the interfaces of one package")
+    p.add_argument("package_name", help="package name (e.g. 'control_msgs')")
+    _add_kind_filters(p)
+    p.set_defaults(func=command(_package))
+
+    p = verbs.add_parser("proto", help="print a default message as YAML, to edit and send")
+    p.add_argument("type", help="message, service (its request) or action (its goal) type")
+    p.add_argument("--no-quotes", action="store_true", help="leave out the enclosing quotes")
+    p.set_defaults(func=command(_proto))
 
     p = verbs.add_parser("show", help="print an interface definition, nested types expanded")
     p.add_argument("type", help="type (e.g. 'std_msgs/msg/Header'); '-' reads it from stdin")
@@ -36,15 +48,62 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.set_defaults(func=command(_show))
 
 
+def _add_kind_filters(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("-m", "--only-msgs", action="store_true", help="only message types")
+    parser.add_argument("-s", "--only-srvs", action="store_true", help="only service types")
+    parser.add_argument("-a", "--only-actions", action="store_true", help="only action types")
+
+
+def _kinds(args: argparse.Namespace) -> list[str]:
+    """Return the kinds the -m/-s/-a flags select (all three when none is given)."""
+    wanted = {"msg": args.only_msgs, "srv": args.only_srvs, "action": args.only_actions}
+    return [kind for kind, _ in _SECTIONS if wanted[kind] or not any(wanted.values())]
+
+
+def _packages(args: argparse.Namespace) -> int:
+    store = _graph.message_store()
+    packages = {name.split("/")[0] for kind in _kinds(args) for name in store.names(kind)}
+    for package in sorted(packages):
+        print_line(package)
+    return EXIT_OK
+
+
+def _package(args: argparse.Namespace) -> int:
+    store = _graph.message_store()
+    every = [name for kind in _kinds(args) for name in store.names(kind)]
+    if not any(name.split("/")[0] == args.package_name for name in store.names()):
+        known = sorted({name.split("/")[0] for name in store.names()})
+        raise CommandFailedError(
+            f"unknown package '{args.package_name}'; packages with interfaces: {', '.join(known)}"
+        )
+    for name in sorted(n for n in every if n.split("/")[0] == args.package_name):
+        print_line(name)
+    return EXIT_OK
+
+
+def _proto(args: argparse.Namespace) -> int:
+    from ar4sim.msgs.errors import UnknownTypeError
+
+    store = _graph.message_store()
+    try:
+        name = store.resolve_name(args.type)
+        kind = store.kind(name)
+    except UnknownTypeError as exc:
+        raise UsageError(_graph.unknown_type_text(exc, "interface", "msg")) from None
+    # As ros2: a service's prototype is its request, an action's its goal.
+    message = {"msg": name, "srv": f"{name}_Request", "action": f"{name}_Goal"}[kind]
+    text = _graph.message_to_yaml(store.new(message))
+    print_line(text if args.no_quotes else f'"{text}"')
+    return EXIT_OK
+
+
 def _list(args: argparse.Namespace) -> int:
     store = _graph.message_store()
-    wanted = {"msg": args.only_msgs, "srv": args.only_srvs, "action": args.only_actions}
-    every = not any(wanted.values())
-    for kind, title in _SECTIONS:
-        if every or wanted[kind]:
-            print_line(f"{title}:")
-            for name in store.names(kind):
-                print_line(f"    {name}")
+    titles = dict(_SECTIONS)
+    for kind in _kinds(args):
+        print_line(f"{titles[kind]}:")
+        for name in store.names(kind):
+            print_line(f"    {name}")
     return EXIT_OK
 
 

@@ -71,6 +71,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     _add_timeout(p)
     p.set_defaults(func=command(_set))
 
+    p = verbs.add_parser("describe", help="print the type, description and limits of parameters")
+    p.add_argument("node_name", help="full node name")
+    p.add_argument("parameter_names", nargs="+", help="parameter names")
+    _add_timeout(p)
+    p.set_defaults(func=command(_describe))
+
     p = verbs.add_parser("dump", help="print a node's parameters as a params file")
     p.add_argument("node_name", help="full node name")
     _add_timeout(p)
@@ -176,10 +182,13 @@ class _ParameterClient:
         """Return the ParameterValue messages of `names`."""
         return list(self.call("get_parameters", {"names": names}).values)
 
+    def descriptors(self, names: list[str]) -> list[Any]:
+        """Return the ParameterDescriptor messages of `names`."""
+        return list(self.call("describe_parameters", {"names": names}).descriptors)
+
     def types(self, names: list[str]) -> dict[str, int]:
         """Return the ParameterType of each of `names`."""
-        response = self.call("describe_parameters", {"names": names})
-        return {str(d.name): int(d.type) for d in response.descriptors}
+        return {str(d.name): int(d.type) for d in self.descriptors(names)}
 
 
 _SERVICE_TYPES = {
@@ -286,6 +295,53 @@ def _set(args: argparse.Namespace) -> int:
         return EXIT_OK
     print(f"Setting parameter failed{reason}", file=sys.stderr, flush=True)
     return EXIT_FAILURE
+
+
+def describe_text(descriptor: Any) -> str:
+    """Return a ParameterDescriptor as `ros2 param describe` prints it."""
+    lines = [
+        f"Parameter name: {descriptor.name}",
+        f"  Type: {PARAMETER_LABELS.get(int(descriptor.type), ('', 'unknown'))[1]}",
+    ]
+    if descriptor.description:
+        lines.append(f"  Description: {descriptor.description}")
+    lines.append("  Constraints:")
+    if descriptor.read_only:
+        lines.append("    Read only: true")
+    ranges = list(descriptor.floating_point_range) + list(descriptor.integer_range)
+    if ranges:
+        lines.append(f"    Min value: {ranges[0].from_value}")
+        lines.append(f"    Max value: {ranges[0].to_value}")
+        if ranges[0].step:
+            lines.append(f"    Step: {ranges[0].step}")
+    if descriptor.additional_constraints:
+        lines.append(f"    Additional constraints: {descriptor.additional_constraints}")
+    return "\n".join(lines)
+
+
+def _describe(args: argparse.Namespace) -> int:
+    target = _absolute_node(args.node_name)
+    with _graph.open_context() as ctx:
+        wait_for_node(ctx, target, args.timeout)
+        node = _session(ctx)
+        try:
+            client = _ParameterClient(node, target, args.timeout)
+            wanted = list(args.parameter_names)
+            descriptors = client.descriptors(wanted)
+            # A node answers no descriptor at all when one name is unknown: say which.
+            missing = (
+                [] if len(descriptors) == len(wanted) else sorted(set(wanted) - set(client.names()))
+            )
+        finally:
+            node.destroy_node()
+    if missing or len(descriptors) != len(wanted):
+        raise CommandFailedError(
+            f"parameter(s) {', '.join(missing or wanted)} not declared on {target}"
+            f" (`ar4sim param list {target}` lists its parameters)"
+        )
+    for descriptor in descriptors:
+        print_line(describe_text(descriptor))
+    return EXIT_OK
 
 
 def _dump(args: argparse.Namespace) -> int:
