@@ -1,5 +1,6 @@
 """The viewer on the running dual-arm system (the seed's launch file): both arms on the page,
-apart, and a joint slider turning the left arm through its real trajectory controller.
+apart, a joint slider turning the left arm through its real trajectory controller, and a
+snapshot of the same world from another process.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ar4sim.graph import Context
@@ -18,7 +20,7 @@ from ar4sim.viewer.app import Viewer, ViewerOptions
 
 from .browser import Browser, ensure_chromium
 from .page import arm_sliders, click_slider, scene_blobs
-from .pictures import yellow_mask
+from .pictures import yellow_blobs, yellow_mask
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -66,6 +68,15 @@ def test_the_page_during_a_run_shows_both_arms_and_moves_one(
         half = browser.width // 2
         assert moved[:, :half].sum() > 1000
         assert moved[:, half:int(browser.width * 0.72)].sum() < moved[:, :half].sum() / 5
+        # The same run, drawn headless by another process from the world's scene service.
+        snapshot = subprocess.run(
+            [sys.executable, "-m", "ar4sim", "snapshot", "-o", str(tmp_path / "x.png")],
+            capture_output=True, text=True, timeout=60, cwd=REPO, env=dict(os.environ))
+        assert snapshot.returncode == 0, snapshot.stderr
+        from PIL import Image
+
+        picture = np.asarray(Image.open(tmp_path / "x.png").convert("RGB"))
+        assert len(yellow_blobs(picture)) == 2
     finally:
         browser.close()
         viewer.close()
