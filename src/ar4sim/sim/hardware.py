@@ -3,7 +3,10 @@
 They stand in for gz_ros2_control's GazeboSimSystem and the AR4 gripper's simulation system.
 
 A joint with a MuJoCo servo in the robot's model (the description adds them) gets its position
-command (else its velocity command) as the servo's set-point. A joint without one is driven the
+command (else its velocity command) as the servo's set-point. A position servo given a velocity
+command too gets it as the damping term's reference: a PD servo's force kp·(u − q) − kv·q̇ with
+the set-point u = p + (kv/kp)·v is kp·(p − q) + kv·(v − q̇), so a moving reference is followed
+without the servo's lag of kv/kp seconds × velocity. A joint without one is driven the
 way Gazebo's joint velocity command works: each physics step its velocity is set to the velocity
 command plus a correction towards the position command, clamped to the URDF velocity limit and
 never past the position limits. Position commands are clamped to the `min`/`max` params of the
@@ -63,6 +66,9 @@ class _Joint:
     dof: int = -1
     # The joint's MuJoCo servo, where the robot's model has one (-1: driven by velocity).
     actuator: int = -1
+    # kv/kp of a position servo (s): how far ahead of the position the velocity command puts
+    # the set-point (0: a velocity servo, or no servo).
+    servo_lead_s: float = 0.0
     # A mimic joint held by an equality constraint of the model needs no driving.
     constrained: bool = False
     # The handles, looked up once: the loop runs 60+ times a second per robot.
@@ -231,8 +237,14 @@ class MujocoSystem(HardwareComponent):
             if joint.actuator >= 0:
                 # The model's servo does the driving: position set-point, else velocity.
                 target = position if not isnan(position) else joint.velocity_target
-                if not isnan(target):
-                    ctrl[joint.actuator] = target
+                if isnan(target):
+                    continue
+                velocity = joint.velocity_target
+                if joint.servo_lead_s > 0.0 and not isnan(position) and not isnan(velocity):
+                    velocity = min(max(velocity, -joint.max_velocity), joint.max_velocity)
+                    target = position + joint.servo_lead_s * velocity
+                    target = min(max(target, joint.lower), joint.upper)
+                ctrl[joint.actuator] = target
         return ReturnType.OK
 
     def _apply(self, world: World) -> None:
@@ -297,11 +309,29 @@ class MujocoSystem(HardwareComponent):
             joint.dof = int(model.jnt_dofadr[jid])
             full = self._prefix + joint.name
             joint.actuator = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, full)
+            joint.servo_lead_s = _servo_lead_s(model, joint.actuator)
             joint.constrained = joint.mimic_of >= 0 and (
                 mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, full + "/mimic") >= 0
             )
         self._generation = world.generation
         return True
+
+
+def _servo_lead_s(model: object, actuator: int) -> float:
+    """Return kv/kp (s) of `actuator` when it is a position servo, else 0.
+
+    Position servos (position and PID actuators alike) carry their gains in the bias,
+    force = gain·u − kp·q − kv·q̇ with biasprm = (0, −kp, −kv).
+    """
+    import mujoco
+
+    if actuator < 0:
+        return 0.0
+    m: mujoco.MjModel = model  # type: ignore[assignment]
+    if int(m.actuator_biastype[actuator]) != int(mujoco.mjtBias.mjBIAS_AFFINE):
+        return 0.0
+    kp, kv = -float(m.actuator_biasprm[actuator][1]), -float(m.actuator_biasprm[actuator][2])
+    return kv / kp if kp > 0.0 and kv > 0.0 else 0.0
 
 
 def _value(handle: CommandInterface | None) -> float:
