@@ -27,6 +27,7 @@ JOINT_STATE = "sensor_msgs/msg/JointState"
 LATENCY_SAMPLES = 3000
 BURST = 30000
 XPROC_LATENCY_SAMPLES = 1500
+INPROC_RUNS = 3
 XPROC_PERIOD_S = 0.002
 QUEUE = QoSProfile(depth=BURST)
 RAW_KEY = "ar4sim_bench/raw"
@@ -93,9 +94,9 @@ def spin_thread(executor: SingleThreadedExecutor, stop: threading.Event) -> thre
     return thread
 
 
-def inproc(ctx: Context) -> dict[str, float]:
-    talker = Node(ctx, "bench_talker")
-    listener = Node(ctx, "bench_listener")
+def inproc(ctx: Context, run: int) -> dict[str, float]:
+    talker = Node(ctx, f"bench_talker_{run}")
+    listener = Node(ctx, f"bench_listener_{run}")
     receiver = Receiver(listener, "/bench/inproc")
     pub = talker.create_publisher(JOINT_STATE, "/bench/inproc", QUEUE)
     executor = SingleThreadedExecutor()
@@ -220,7 +221,10 @@ def main() -> None:
     os.environ.setdefault("ROS_DOMAIN_ID", "231")
     with Context() as ctx:
         result: dict[str, Any] = {"bench": "graph"}
-        result.update(inproc(ctx))
+        # The in-process part is short: run it a few times and keep each figure's median, so
+        # that one burst of load on a shared machine does not decide the figure.
+        runs = [inproc(ctx, i) for i in range(INPROC_RUNS)]
+        result.update({key: statistics.median(r[key] for r in runs) for key in runs[0]})
         result.update(xproc(ctx))
     result["burst"] = BURST
     print(json.dumps(result))

@@ -216,3 +216,12 @@ def test_publish_after_destroy_or_close_returns_false(caplog: pytest.LogCaptureF
             assert pub.publish(msg) is False
             assert pub.publish(msg) is False
     assert caplog.text.count("was destroyed; message dropped") == 1
+
+
+def test_a_name_freed_by_destroy_can_be_taken_again_without_warning(
+    ctx: Context, caplog: pytest.LogCaptureFixture
+) -> None:
+    with caplog.at_level(logging.WARNING):
+        for _ in range(3):
+            Node(ctx, "reborn").destroy_node()
+    assert ctx.duplicate_node_names == 0 and "already in the graph" not in caplog.text

@@ -121,6 +121,17 @@ class Context:
             if node in self._nodes:
                 self._nodes.remove(node)
 
+    def _name_in_use(self, fq_name: str) -> bool:
+        """Return whether a live node (of this process, or another's token) has `fq_name`."""
+        with self._lock:
+            if any(n.get_fully_qualified_name() == fq_name for n in self._nodes):
+                return True
+        # Tokens of this process are left out: they may lag behind a node just destroyed.
+        return any(
+            t.kind == EntityKind.NODE and t.zid != self.zid and t.node_fqn == fq_name
+            for t in self.graph.tokens()
+        )
+
     def _warn_duplicate(self, fq_name: str) -> None:
         self.duplicate_node_names += 1
         _log.warning(

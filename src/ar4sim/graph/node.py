@@ -94,7 +94,7 @@ class Node:
             where=f"node '{fqn}'",
         )
 
-        if fqn in context.graph.node_names():
+        if context._name_in_use(fqn):
             context._warn_duplicate(fqn)
         context._add_node(self)
         node_token = EntityToken(
