@@ -43,7 +43,11 @@ class Timer:
         if new_ns < previous_ns:  # time went back (sim reset): start the period afresh
             with self._lock:
                 self._next_ns = new_ns + self.timer_period_ns
-        self.node._notify(self)
+        # Only a due timer wakes the executor: /clock may tick far faster than the period.
+        if self.is_ready():
+            self.node._notify(self)
+        elif not self.clock.ros_time_is_active:
+            self.node._notify(None)  # back on the host's time: the executor recomputes its wait
 
     @property
     def is_sim_driven(self) -> bool:
