@@ -8,7 +8,10 @@ import subprocess
 import sys
 from typing import Any
 
+import pytest
 import yaml
+
+from ar4sim.cli.main import main
 
 Background = Cli = Any
 
@@ -60,12 +63,24 @@ def test_service_call_reads_the_request_from_stdin(cli: Cli, peer: Background) -
     assert "example_interfaces.srv.AddTwoInts_Response(sum=42)" in out.stdout
 
 
-def test_service_call_with_a_bad_request_is_exit_2(cli: Cli) -> None:
-    out = cli.run("service", "call", "/add_two_ints", "example_interfaces/srv/AddTwoInts", "{a: x}")
-    assert out.returncode == 2
-    assert "field 'a'" in out.stderr and "expected int64" in out.stderr
-    wrong_kind = cli.run("service", "call", "/add_two_ints", "std_msgs/msg/String")
-    assert wrong_kind.returncode == 2 and "service type" in wrong_kind.stderr
+def test_bad_requests_and_goals_are_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    # Refused before any graph is joined, so these run in the test's own process.
+    cases = [
+        (
+            ["service", "call", "/add_two_ints", "example_interfaces/srv/AddTwoInts", "{a: x}"],
+            "field 'a' of example_interfaces/srv/AddTwoInts_Request: expected int64",
+        ),
+        (["service", "call", "/add_two_ints", "std_msgs/msg/String"], "is not a service type"),
+        (
+            ["action", "send_goal", "/fibonacci", "example_interfaces/action/Fibonacci", "{x: 1}"],
+            "no such field; valid fields: order",
+        ),
+        (["action", "send_goal", "/f", "std_srvs/srv/Trigger"], "is not an action type"),
+    ]
+    for argv, problem in cases:
+        assert main([*argv, "--timeout", "0.1"]) == 2, argv
+        err = capsys.readouterr().err
+        assert problem in err and err.count("\n") == 1, err
 
 
 def test_send_goal_with_feedback(cli: Cli, peer: Background) -> None:
@@ -137,14 +152,6 @@ def test_send_goal_without_a_server_times_out(cli: Cli) -> None:
     )
     assert out.returncode == 1
     assert out.stderr == "error: no action server for /nowhere appeared within 0.5 s\n"
-
-
-def test_send_goal_with_an_unknown_goal_field_is_exit_2(cli: Cli) -> None:
-    out = cli.run(
-        "action", "send_goal", "/fibonacci", "example_interfaces/action/Fibonacci", "{orders: 1}"
-    )
-    assert out.returncode == 2
-    assert "no such field; valid fields: order" in out.stderr
 
 
 def test_action_list_type_and_info(cli: Cli, peer: Background) -> None:

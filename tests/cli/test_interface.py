@@ -1,18 +1,41 @@
-"""`ar4sim interface` as a real process: listing and showing the types of the message store."""
+"""`ar4sim interface`: listing and showing the types of the message store.
+
+Most checks call the command line in this process (no graph is involved); the last ones run it
+as a real process, for the exit code, the one-line error and stdin.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import subprocess
 import sys
+from dataclasses import dataclass
+
+from ar4sim.cli.main import main
 
 
-def _run(*args: str) -> subprocess.CompletedProcess[str]:
+@dataclass
+class Result:
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def _run(*args: str) -> Result:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(["interface", *args])
+    return Result(code, out.getvalue(), err.getvalue())
+
+
+def _process(*args: str, stdin: str = "") -> subprocess.CompletedProcess[str]:
     return subprocess.run(
         [sys.executable, "-m", "ar4sim", "interface", *args],
+        input=stdin,
         capture_output=True,
         text=True,
         timeout=30,
-        stdin=subprocess.DEVNULL,
     )
 
 
@@ -60,18 +83,12 @@ def test_show_action_keeps_comments_unless_told() -> None:
 
 
 def test_show_reads_the_type_from_stdin() -> None:
-    out = subprocess.run(
-        [sys.executable, "-m", "ar4sim", "interface", "show", "-"],
-        input="std_msgs/msg/String\n",
-        capture_output=True,
-        text=True,
-        timeout=30,
-    )
+    out = _process("show", "-", stdin="std_msgs/msg/String\n")
     assert out.returncode == 0 and out.stdout == "string data\n"
 
 
 def test_unknown_type_is_one_line_with_suggestions_and_exit_2() -> None:
-    out = _run("show", "std_msgs/msg/Strin")
+    out = _process("show", "std_msgs/msg/Strin")
     assert out.returncode == 2
     assert out.stdout == ""
     assert out.stderr.count("\n") == 1 and "Traceback" not in out.stderr

@@ -8,6 +8,8 @@ from typing import Any
 
 import pytest
 
+from ar4sim.cli.main import main
+
 Background = Cli = Any
 
 
@@ -135,12 +137,23 @@ def test_pub_once_reaches_an_echo(cli: Cli) -> None:
         (["std_msgs/msg/String", "hello"], "must be a YAML mapping"),
     ],
 )
-def test_pub_bad_input_is_one_line_and_exit_2(cli: Cli, args: list[str], problem: str) -> None:
-    out = cli.run("topic", "pub", "/bad", *args, "--once")
-    assert out.returncode == 2, (out.stdout, out.stderr)
-    assert out.stderr.startswith("error: ") and out.stderr.count("\n") == 1
-    assert problem in out.stderr
-    assert "Traceback" not in out.stderr
+def test_pub_bad_input_is_one_line_and_exit_2(
+    args: list[str], problem: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Refused before any graph is joined, so this runs in the test's own process; the
+    # subprocess checks below show the same line and exit code from a real process.
+    code = main(["topic", "pub", "/bad", *args, "--once", "--timeout", "0.1"])
+    out = capsys.readouterr()
+    assert code == 2, (out.out, out.err)
+    assert out.err.startswith("error: ") and out.err.count("\n") == 1
+    assert problem in out.err
+
+
+def test_pub_bad_input_from_a_real_process(cli: Cli) -> None:
+    out = cli.run("topic", "pub", "/bad", "std_msgs/msg/String", "{date: hi}", "--once")
+    assert out.returncode == 2
+    assert out.stderr.startswith("error: VALUES does not fit std_msgs/msg/String: field 'date'")
+    assert out.stderr.count("\n") == 1 and "Traceback" not in out.stderr
 
 
 def test_bad_topic_name_is_exit_2(cli: Cli) -> None:

@@ -269,6 +269,10 @@ def message_store() -> TypeStore:
     return default_store()
 
 
+def _article(noun: str) -> str:
+    return "an" if noun[0] in "aeiou" else "a"
+
+
 def unknown_type_text(exc: Exception, noun: str, kind: str) -> str:
     """Return the error line for an unknown type: the name, the closest known ones, a hint."""
     name = getattr(exc, "name", "?")
@@ -276,7 +280,7 @@ def unknown_type_text(exc: Exception, noun: str, kind: str) -> str:
     found = f"; closest known: {', '.join(close)}" if close else ""
     return (
         f"unknown {noun} type '{name}'{found} (`ar4sim interface list` shows the known types;"
-        f" a {noun} type is written pkg/{kind}/Name)"
+        f" {_article(noun)} {noun} type is written pkg/{kind}/Name)"
     )
 
 
@@ -295,8 +299,8 @@ def resolve_type(store: TypeStore, name: str, kind: str) -> str:
         raise UsageError(unknown_type_text(exc, noun, kind)) from None
     if found != kind or resolved not in store.names(kind):
         raise UsageError(
-            f"'{name}' is not a {noun} type (`ar4sim interface list` shows the known types;"
-            f" a {noun} type is written pkg/{kind}/Name)"
+            f"'{name}' is not {_article(noun)} {noun} type (`ar4sim interface list` shows the"
+            f" known types; {_article(noun)} {noun} type is written pkg/{kind}/Name)"
         )
     return resolved
 
@@ -443,14 +447,3 @@ def select_field(msg: Any, path: Sequence[str], spec: str) -> Any:
             )
         value = getattr(value, name)
     return value
-
-
-def env_domain_id() -> int:
-    """Return ROS_DOMAIN_ID (0 when unset), or raise UsageError where it is not a number."""
-    text = os.environ.get("ROS_DOMAIN_ID", "").strip()
-    if not text:
-        return 0
-    try:
-        return int(text)
-    except ValueError:
-        raise UsageError(f"ROS_DOMAIN_ID must be a whole number 0..232, got '{text}'") from None
