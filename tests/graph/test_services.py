@@ -144,3 +144,31 @@ def test_service_across_processes(ctx: Context, peer) -> None:
     future = client.call_async(client.new_request(a=1, b=1))
     assert future.wait(5.0) and future.result().sum == 2
     assert "served 2" in child.finish()
+
+
+def test_blocking_call_inside_a_callback_gets_its_answer(ctx: Context) -> None:
+    server = Node(ctx, "doubler")
+
+    def double(request, response):
+        response.sum = 2 * request.a
+        return response
+
+    server.create_service(ADD, "double", double)
+    serving = SingleThreadedExecutor()
+    serving.add_node(server)
+    thread = spin_in_thread(serving)
+    try:
+        node = Node(ctx, "asker")
+        client = node.create_client(ADD, "/double")
+        assert client.wait_for_service(2.0)
+        answers: list[int] = []
+        node.create_timer(0.01, lambda: answers.append(client.call(client.new_request(a=21)).sum))
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        deadline = time.monotonic() + 5
+        while not answers and time.monotonic() < deadline:
+            executor.spin_once(0.1)
+        assert answers[:1] == [42]
+    finally:
+        serving.shutdown()
+        thread.join(2.0)
