@@ -41,6 +41,9 @@ def main() -> int:
         node.declare_parameter("label", "peer")
         node.declare_parameter("gains.kp", 1.5)
         node.declare_parameter("flags", [True, False])
+        # Only `param load` changes these two.
+        node.declare_parameter("scale.x", 1.0)
+        node.declare_parameter("tag", "none")
 
         def add(request: Any, response: Any) -> Any:
             response.sum = request.a + request.b

@@ -6,6 +6,7 @@ import re
 import signal
 import subprocess
 import sys
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -196,7 +197,7 @@ def test_param_list_get_set_dump(cli: Cli, peer: Background) -> None:
     for name in ("  flags", "  gains.kp", "  label", "  rate"):
         assert name in listed.stdout.splitlines()
     assert cli.run("param", "get", "/demo/cli_peer", "rate").stdout == "Integer value is: 10\n"
-    assert cli.run("param", "get", "/demo/cli_peer", "gains.kp").stdout == "Double value is: 1.5\n"
+    assert cli.run("param", "get", "/demo/cli_peer", "rate", "--hide-type").stdout == "10\n"
     changed = cli.run("param", "set", "/demo/cli_peer", "label", "robot")
     assert changed.returncode == 0 and changed.stdout == "Set parameter successful\n"
     assert cli.run("param", "get", "/demo/cli_peer", "label", "--hide-type").stdout == "robot\n"
@@ -204,6 +205,26 @@ def test_param_list_get_set_dump(cli: Cli, peer: Background) -> None:
     params = dumped["/demo/cli_peer"]["ros__parameters"]
     assert params["rate"] == 10 and params["gains"] == {"kp": 1.5}
     assert params["flags"] == [True, False] and params["label"] == "robot"
+
+
+def test_param_load_sets_what_the_file_gives_the_node(
+    cli: Cli, peer: Background, tmp_path: Path
+) -> None:
+    params = tmp_path / "params.yaml"
+    params.write_text(
+        "/**:\n  ros__parameters:\n    tag: from_wildcard\n"
+        "/demo/cli_peer:\n  ros__parameters:\n    scale:\n      x: 2.5\n"
+        "/other:\n  ros__parameters:\n    rate: 1\n"
+    )
+    out = cli.run("param", "load", "/demo/cli_peer", str(params))
+    assert out.returncode == 0, out.stderr
+    assert sorted(out.stdout.splitlines()) == [
+        "Set parameter scale.x successful",
+        "Set parameter tag successful",
+    ]
+    assert cli.run("param", "get", "/demo/cli_peer", "scale.x").stdout == "Double value is: 2.5\n"
+    missing = cli.run("param", "load", "/demo/cli_peer", str(tmp_path / "nope.yaml"))
+    assert missing.returncode == 2 and "cannot read the parameter file" in missing.stderr
 
 
 def test_param_describe(cli: Cli, peer: Background) -> None:

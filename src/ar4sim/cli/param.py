@@ -77,6 +77,17 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     _add_timeout(p)
     p.set_defaults(func=command(_describe))
 
+    p = verbs.add_parser("load", help="set a node's parameters from a params file")
+    p.add_argument("node_name", help="full node name")
+    p.add_argument("parameter_file", help="params file (`/node: ros__parameters: ...`)")
+    p.add_argument(
+        "--no-use-wildcard",
+        action="store_true",
+        help="leave out the sections whose node pattern has a wildcard ('/**')",
+    )
+    _add_timeout(p)
+    p.set_defaults(func=command(_load))
+
     p = verbs.add_parser("dump", help="print a node's parameters as a params file")
     p.add_argument("node_name", help="full node name")
     _add_timeout(p)
@@ -342,6 +353,56 @@ def _describe(args: argparse.Namespace) -> int:
     for descriptor in descriptors:
         print_line(describe_text(descriptor))
     return EXIT_OK
+
+
+def file_parameters(path: str, target: str, use_wildcard: bool) -> dict[str, Any]:
+    """Return the parameters a params file gives node `target`, as `ros2 param load` reads it."""
+    from ar4sim.graph.param_files import ParamFileError, load_params_file, parameters_for_node
+
+    try:
+        sections = load_params_file(path)
+    except ParamFileError as exc:
+        raise UsageError(str(exc)) from None
+    if not use_wildcard:
+        sections = {k: v for k, v in sections.items() if "*" not in k}
+    found = parameters_for_node([sections], target)
+    if not found:
+        raise UsageError(
+            f"{path} has no parameters for {target}; its sections: {', '.join(sections) or 'none'}"
+        )
+    return found
+
+
+def _load(args: argparse.Namespace) -> int:
+    from ar4sim.graph.parameters import Parameter, ParameterError, parameter_value_to_dict
+
+    target = _absolute_node(args.node_name)
+    values = file_parameters(args.parameter_file, target, not args.no_use_wildcard)
+    try:
+        parameters = [
+            {"name": name, "value": parameter_value_to_dict(Parameter(name, value))}
+            for name, value in values.items()
+        ]
+    except ParameterError as exc:
+        raise UsageError(f"{args.parameter_file}: {exc}") from None
+    with _graph.open_context() as ctx:
+        wait_for_node(ctx, target, args.timeout)
+        node = _session(ctx)
+        try:
+            response = _ParameterClient(node, target, args.timeout).call(
+                "set_parameters", {"parameters": parameters}
+            )
+        finally:
+            node.destroy_node()
+    failed = False
+    for name, result in zip(values, response.results, strict=False):
+        reason = f": {result.reason}" if result.reason else ""
+        if result.successful:
+            print_line(f"Set parameter {name} successful{reason}")
+        else:
+            failed = True
+            print(f"Set parameter {name} failed{reason}", file=sys.stderr, flush=True)
+    return EXIT_FAILURE if failed else EXIT_OK
 
 
 def _dump(args: argparse.Namespace) -> int:
