@@ -172,3 +172,28 @@ def test_blocking_call_inside_a_callback_gets_its_answer(ctx: Context) -> None:
     finally:
         serving.shutdown()
         thread.join(2.0)
+
+
+def test_done_callback_that_calls_again_does_not_block_the_transport(ctx: Context) -> None:
+    other = Context(router_endpoint=ctx.settings.router_endpoint)  # replies come over a link
+    server = Node(other, "echoer")
+    server.create_service(ADD, "echo", lambda req, res: (setattr(res, "sum", req.a), res)[1])
+    serving = SingleThreadedExecutor()
+    serving.add_node(server)
+    thread = spin_in_thread(serving)
+    try:
+        client = Node(ctx, "chainer").create_client(ADD, "/echo")
+        assert client.wait_for_service(2.0)
+        second: list[int] = []
+        first = client.call_async(client.new_request(a=1))
+        first.add_done_callback(
+            lambda f: second.append(client.call(client.new_request(a=2), timeout_s=3.0).sum)
+        )
+        deadline = time.monotonic() + 5
+        while not second and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert first.result().sum == 1 and second == [2]
+    finally:
+        serving.shutdown()
+        thread.join(2.0)
+        other.close()

@@ -137,7 +137,8 @@ class Client:
 
         self.node.context.session.get(
             self.key,
-            zenoh.handlers.Callback(on_reply, on_done, indirect=False),
+            # In a Python thread of its own, not Zenoh's: a done callback may block.
+            zenoh.handlers.Callback(on_reply, on_done),
             target=zenoh.QueryTarget.ALL_COMPLETE,
             consolidation=zenoh.ConsolidationMode.NONE,
             timeout=timeout,
