@@ -35,8 +35,9 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[test]'
 	touch $(STAMP)
 
+# Both arms, the world, and the web viewer (its address is printed); the arms wave once.
 run: venv
-	$(BIN)/ar4sim demo
+	$(BIN)/ar4sim launch annin_ar4_multi_arm viewer.launch.py demo_motion:=true
 
 lint: venv
 	$(BIN)/ruff check src tests bench

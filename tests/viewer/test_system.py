@@ -1,67 +1,85 @@
-"""The viewer on the running dual-arm system (the seed's launch file): both arms on the page,
-apart, a joint slider turning the left arm through its real trajectory controller, and a
-snapshot of the same world from another process.
+"""The viewer on the running dual-arm system, started as `make run` starts it (viewer.launch.py:
+the seed's gazebo.launch.py plus rviz2): both arms on the page, apart, a joint slider turning
+the left arm through its real trajectory controller, and a snapshot of the same world taken
+by another process.
 """
 
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
-from ar4sim.graph import Context
-from ar4sim.viewer.app import Viewer, ViewerOptions
+from ar4sim.graph import Context, Node, SingleThreadedExecutor
+from ar4sim.graph.qos import qos_profile_sensor_data
 
 from .browser import Browser, ensure_chromium
 from .page import arm_sliders, click_slider, scene_blobs
 from .pictures import yellow_blobs, yellow_mask
 
 REPO = Path(__file__).resolve().parents[2]
+URL = re.compile(r"the viewer is at (http://\S+)")
 
 pytestmark = pytest.mark.timeout(150)
+
+
+def _until(condition: Callable[[], Any], timeout_s: float, what: str, log: Path) -> Any:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        value = condition()
+        if value:
+            return value
+        time.sleep(0.2)
+    pytest.fail(f"{what} within {timeout_s} s; launch output:\n{log.read_text()[-3000:]}")
 
 
 def test_the_page_during_a_run_shows_both_arms_and_moves_one(
     free_port: int, tmp_path: Path
 ) -> None:
     binary = ensure_chromium()
+    log = tmp_path / "launch.log"
     launch = subprocess.Popen(
-        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
-        stdout=(tmp_path / "launch.log").open("w"), stderr=subprocess.STDOUT, cwd=REPO,
-        env=dict(os.environ),
+        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "viewer.launch.py",
+         f"viewer_port:={free_port}"],
+        stdout=log.open("w"), stderr=subprocess.STDOUT, cwd=REPO, env=dict(os.environ),
     )
     context = Context()
-    viewer = Viewer(context, ViewerOptions(port=free_port))
+    probe = Node(context, "probe")
+    joints: dict[str, float] = {}
+    probe.create_subscription(
+        "sensor_msgs/msg/JointState", "/left/joint_states",
+        lambda m: joints.update(zip(m.name, m.position, strict=False)), qos_profile_sensor_data)
+    executor = SingleThreadedExecutor()
+    executor.add_node(probe)
     browser = Browser(binary)
     try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
-            left = viewer.feed.robot("/left")
-            if left is not None and any(c.name == "joint_trajectory_controller"
-                                        and c.state == "active" for c in left.controllers):
-                break
-            time.sleep(0.2)
-        else:
-            pytest.fail("the left arm's trajectory controller never became active: "
-                        + (tmp_path / "launch.log").read_text()[-3000:])
-        assert sorted(viewer.robot_labels()) == ["left", "right"]
-        browser.open(viewer.url)
+        match = _until(lambda: URL.search(log.read_text()), 30, "rviz2 printed no address", log)
+        url = match.group(1)
+        assert url == f"http://127.0.0.1:{free_port}/"
+        browser.open(url)
+        _until(lambda: browser.evaluate(
+            "document.body.innerText.split('joint_trajectory_controller\\tactive').length > 2"),
+            60, "both trajectory controllers were not shown active", log)
         blobs = scene_blobs(browser, until=lambda b: len(b) == 2)
         assert len(blobs) == 2 and blobs[1].first - blobs[0].last > 100, blobs
         before = browser.screenshot()
-        browser.wait_for("document.body.innerText.includes('joint_trajectory_controller')")
         click_slider(browser, arm_sliders(browser, "left")[0], 0.62)
         goal = -2.96706 + 0.62 * 2 * 2.96706
-        deadline = time.monotonic() + 30
-        while abs(left.joint_positions.get("joint_1", 0.0) - goal) > 0.05:
-            assert time.monotonic() < deadline, f"joint_1 at {left.joint_positions}"
-            time.sleep(0.2)
+
+        def arrived() -> bool:
+            executor.spin_once(timeout_s=0.05)
+            return abs(joints.get("joint_1", 0.0) - goal) < 0.05
+
+        _until(arrived, 30, f"joint_1 never reached {goal:.3f} (at {joints})", log)
         time.sleep(1.0)
         after = browser.screenshot()
         moved = yellow_mask(before) ^ yellow_mask(after)
@@ -79,7 +97,7 @@ def test_the_page_during_a_run_shows_both_arms_and_moves_one(
         assert len(yellow_blobs(picture)) == 2
     finally:
         browser.close()
-        viewer.close()
+        executor.shutdown()
         context.close()
         launch.send_signal(signal.SIGINT)
         try:

@@ -58,7 +58,10 @@ def test_arms_are_placed_by_the_world_and_waved(running: tuple[ArmsRig, Viewer, 
     assert left.trajectories[0][0][0][0] == pytest.approx(0.6)
     assert right.trajectories[0][0][0][0] == pytest.approx(-0.6)  # mirrored
     time.sleep(0.5)
-    assert len(left.trajectories) == 1  # the wave is sent once
+    assert len(left.trajectories) == 1  # the wave is sent once …
+    assert viewer.demo is not None
+    viewer.demo.new_pages(1)  # … and again for each page that opens
+    _wait(lambda: len(left.trajectories) == 2 and len(right.trajectories) == 2)
 
 
 def test_gripper_buttons_and_goal_marker(running: tuple[ArmsRig, Viewer, Context]) -> None:

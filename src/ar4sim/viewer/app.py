@@ -151,6 +151,8 @@ class Viewer:
                     self.feed.discover()
                 if now >= next_controllers:
                     next_controllers = now + CONTROLLERS_PERIOD_S
+                    if self.demo is not None:
+                        self.demo.new_pages(len(self.server.get_clients()))
                     self.feed.refresh_controllers()
                     for robot in self._robots.values():
                         robot.panel.refresh_controllers()

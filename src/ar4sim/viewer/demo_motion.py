@@ -1,7 +1,8 @@
 """A short scripted motion of every arm, so that a new user sees the arms move at once.
 
 Each arm, as soon as its trajectory controller is active, gets one trajectory: a wave of the
-base and shoulder out and back, mirrored on every other arm, ending where it started.
+base and shoulder out and back, mirrored on every other arm, ending where it started. Each new
+browser page on the viewer gets the wave again, so that whoever opens the page sees it.
 """
 
 from __future__ import annotations
@@ -34,6 +35,13 @@ class DemoMotion:
 
     def __init__(self) -> None:
         self.sent: dict[str, str] = {}
+        self._pages = 0
+
+    def new_pages(self, pages: int) -> None:
+        """Say how many pages are open now; a new one makes every arm wave again."""
+        if pages > self._pages:
+            self.sent.clear()
+        self._pages = pages
 
     def tick(self, index: int, commands: ArmCommands,
              controllers: Sequence[ControllerRow]) -> None:
