@@ -1,4 +1,4 @@
-"""`ar4sim action`: list, info and send_goal, with the syntax and output of `ros2 action`.
+"""`ar4sim action`: list, type, info and send_goal, with the syntax and output of ros2 action.
 
 Exit codes follow ros2: `send_goal` ends with 0 once the goal finished, whatever its status
 (SUCCEEDED, ABORTED, CANCELED) and also when the server rejected it; what happened is in the
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 import time
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from ar4sim.cli import _graph
 from ar4sim.cli._graph import (
@@ -23,21 +23,14 @@ from ar4sim.cli._graph import (
 from ar4sim.cli.node import FEEDBACK_SUFFIX, FEEDBACK_TYPE_SUFFIX
 
 if TYPE_CHECKING:
-    from ar4sim.graph import Context
+    from ar4sim.graph import ClientGoalHandle, Context, Future, SingleThreadedExecutor
     from ar4sim.graph.introspection import Endpoint
 
-GOAL_STATUS = {
-    0: "UNKNOWN",
-    1: "ACCEPTED",
-    2: "EXECUTING",
-    3: "CANCELING",
-    4: "SUCCEEDED",
-    5: "CANCELED",
-    6: "ABORTED",
-}
-"""action_msgs/msg/GoalStatus values, by name as ros2 prints them."""
+T = TypeVar("T")
 
-_ACTIVE = (1, 2)
+# Indents ros2 puts before the first line of the YAML it prints (only the first: kept as it prints).
+_GOAL_INDENT = "     "
+_RESULT_INDENT = "    "
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -132,11 +125,6 @@ def _clients_and_servers(
     return by_node(ctx.graph.subscriptions(topic)), by_node(ctx.graph.publishers(topic))
 
 
-def _indent_first(text: str, indent: str) -> str:
-    # ros2 puts its indent before the YAML's first line only; the layout is kept as it prints.
-    return indent + text
-
-
 def _send_goal(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.action_name, "action")
     store = _graph.message_store()
@@ -144,65 +132,80 @@ def _send_goal(args: argparse.Namespace) -> int:
     values = _graph.parse_values(_graph.values_text(args, "goal"), "GOAL")
     goal = _graph.fill(store, f"{type_name}_Goal", values, "GOAL")
     with _graph.open_context() as ctx:
-        from ar4sim.graph import ActionClient, SingleThreadedExecutor
+        from ar4sim.graph import ActionClient, GoalStatus, SingleThreadedExecutor
 
         node = _graph.cli_node(ctx, "send_goal")
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         client = ActionClient(node, type_name, name)
-        handle: Any = None
+        handle: ClientGoalHandle | None = None
         try:
             print_line("Waiting for an action server to become available...")
             if not client.wait_for_server(timeout_s=args.timeout):
                 raise WaitTimeoutError(
                     f"no action server for {name} appeared within {float(args.timeout or 0.0)} s"
                 )
-            print_line("Sending goal:\n" + _indent_first(_graph.message_to_yaml(goal), "     "))
+            print_line("Sending goal:\n" + _GOAL_INDENT + _graph.message_to_yaml(goal))
             feedback = _print_feedback if args.feedback else None
             future = client.send_goal_async(goal, feedback_callback=feedback)
             deadline = None if args.timeout is None else time.monotonic() + args.timeout
-            _spin_until(executor, future, deadline, f"answer to the goal sent to {name}")
-            handle = future.result()
+            handle = _spin_until(executor, future, deadline, f"answer to the goal sent to {name}")
             if not handle.accepted:
                 print_line("Goal was rejected.")
                 handle = None
                 return EXIT_OK
             print_line(f"Goal accepted with ID: {handle.goal_id.hex()}\n")
-            result_future = handle.get_result_async()
-            _spin_until(executor, result_future, deadline, f"result of the goal on {name}")
-            result = result_future.result()
+            result = _spin_until(
+                executor, handle.get_result_async(), deadline, f"result of the goal on {name}"
+            )
             handle = None
-            print_line("Result:\n" + _indent_first(_graph.message_to_yaml(result.result), "    "))
-            print_line(f"Goal finished with status: {GOAL_STATUS.get(result.status, 'UNKNOWN')}")
+            print_line("Result:\n" + _RESULT_INDENT + _graph.message_to_yaml(result.result))
+            print_line(f"Goal finished with status: {_status_name(int(result.status))}")
             return EXIT_OK
         finally:
-            if handle is not None and handle.status in _ACTIVE:
+            if handle is not None and handle.status in (GoalStatus.ACCEPTED, GoalStatus.EXECUTING):
                 _cancel(executor, handle)
             executor.shutdown()
             node.destroy_node()
 
 
-def _spin_until(executor: Any, future: Any, deadline: float | None, what: str) -> None:
+def _status_name(status: int) -> str:
+    from ar4sim.graph import GoalStatus
+
+    try:
+        return GoalStatus(status).name
+    except ValueError:
+        return "UNKNOWN"
+
+
+def _spin_until(
+    executor: SingleThreadedExecutor, future: Future[T], deadline: float | None, what: str
+) -> T:
+    """Spin until `future` is done and return its result; raise a CliError past `deadline`."""
     while not future.done():
         if deadline is not None and time.monotonic() >= deadline:
             raise WaitTimeoutError(f"no {what} arrived within the --timeout")
         executor.spin_once(timeout_s=0.05)
-    if future.exception() is not None:
-        raise CommandFailedError(f"the {what} failed: {future.exception()}")
+    error = future.exception()
+    result = future.result() if error is None else None
+    if result is None:
+        raise CommandFailedError(f"the {what} failed: {error or 'no answer'}")
+    return result
 
 
 def _print_feedback(feedback: Any) -> None:
-    print_line("Feedback:\n" + _indent_first(_graph.message_to_yaml(feedback.feedback), "    "))
+    print_line("Feedback:\n" + _RESULT_INDENT + _graph.message_to_yaml(feedback.feedback))
 
 
-def _cancel(executor: Any, handle: Any) -> None:
+def _cancel(executor: SingleThreadedExecutor, handle: ClientGoalHandle) -> None:
     """Cancel a goal still running when the command ends (Ctrl-C, --timeout), as ros2 does."""
     print_line("Canceling goal...")
     future = handle.cancel_goal_async()
     deadline = time.monotonic() + 5.0
     while not future.done() and time.monotonic() < deadline:
         executor.spin_once(timeout_s=0.05)
-    if future.done() and future.exception() is None and future.result().goals_canceling:
+    answer = future.result() if future.done() and future.exception() is None else None
+    if answer is not None and answer.goals_canceling:
         print_line("Goal canceled.")
     else:
         print_line("The server did not confirm the cancel.")
