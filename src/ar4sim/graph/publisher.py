@@ -140,6 +140,7 @@ class Publisher:
             return
         self._destroyed = True
         self.node.context._bus.remove_publisher(self)
+        self.node.context._local_gids.discard(self.gid)
         if self._matching_listener is not None:
             self._matching_listener.undeclare()
         self._zpub.undeclare()
