@@ -99,6 +99,10 @@ class World:
         # manager thread that holds its own lock may add a hook while the world steps.
         self._hook_lock = threading.Lock()
         self._hooks: dict[HookStage, tuple[_HookEntry, ...]] = {stage: () for stage in HookStage}
+        # The step's two stages as plain attributes too: looking an Enum key up costs more
+        # than the hooks of an idle step.
+        self._before_step: tuple[_HookEntry, ...] = ()
+        self._after_step: tuple[_HookEntry, ...] = ()
         self._serial = 0
         self._steps = 0
         self._generation = 0
@@ -224,6 +228,7 @@ class World:
             self._serial += 1
             handle = HookHandle(stage, name or getattr(hook, "__name__", "hook"), self._serial)
             self._hooks[stage] = (*self._hooks[stage], _HookEntry(handle, hook))
+            self._mirror_step_hooks()
             return handle
 
     def remove_hook(self, handle: HookHandle) -> None:
@@ -232,13 +237,19 @@ class World:
             self._hooks[handle.stage] = tuple(
                 e for e in self._hooks[handle.stage] if e.handle != handle
             )
+            self._mirror_step_hooks()
+
+    def _mirror_step_hooks(self) -> None:
+        self._before_step = self._hooks[HookStage.BEFORE_STEP]
+        self._after_step = self._hooks[HookStage.AFTER_STEP]
 
     def hooks(self, stage: HookStage) -> list[str]:
         """Return the names of the hooks of `stage`, in the order they run."""
         return [e.handle.name for e in self._hooks[stage]]
 
-    def _run_hooks(self, stage: HookStage, errors: list[str]) -> None:
-        for entry in self._hooks[stage]:
+    def _run_hooks(self, stage: HookStage, errors: list[str],
+                   entries: tuple[_HookEntry, ...] | None = None) -> None:
+        for entry in self._hooks[stage] if entries is None else entries:
             try:
                 entry.hook(self)
             except Exception as exc:  # noqa: BLE001 - a failing hook must not stop the world
@@ -263,16 +274,17 @@ class World:
             model, data = self._model, self._data
             warning = data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
             bad_before = warning.number
+            mj_step = mujoco.mj_step
             for _ in range(max(0, count)):
                 if stop_on_pause and self._paused:
                     break  # a hook paused the world (run_to_sim_time): the batch ends here
-                if self._hooks[HookStage.BEFORE_STEP]:
-                    self._run_hooks(HookStage.BEFORE_STEP, errors)
-                mujoco.mj_step(model, data)
+                if self._before_step:
+                    self._run_hooks(HookStage.BEFORE_STEP, errors, self._before_step)
+                mj_step(model, data)
                 self._steps += 1
                 done += 1
-                if self._hooks[HookStage.AFTER_STEP]:
-                    self._run_hooks(HookStage.AFTER_STEP, errors)
+                if self._after_step:
+                    self._run_hooks(HookStage.AFTER_STEP, errors, self._after_step)
             if warning.number != bad_before:
                 errors.append(
                     f"physics diverged before t={self.time_s:.3f} s (bad accelerations); "

@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 
 from ar4sim.control.trajectory.point import JointTrajectory, TrajectoryPoint
-from ar4sim.control.trajectory.spline import interpolate
+from ar4sim.control.trajectory.spline import Segment
 
 SPLINES = "splines"
 NONE = "none"
@@ -40,6 +40,11 @@ class Trajectory:
         self._before_time_s = 0.0
         self._continuous = continuous or [False] * len(msg.joint_names)
         self._integrate = integrate
+        # Filled on the first sample after the start is captured: the absolute point times and
+        # each segment's spline (index 0: from the point before; i: from point i - 1 to i).
+        self._times: list[float] = []
+        self._segments: list[Segment | None] = []
+        self._cursor = 0
 
     @property
     def points(self) -> list[TrajectoryPoint]:
@@ -70,6 +75,7 @@ class Trajectory:
                     before.positions[i] += 2.0 * math.pi * round(delta / (2.0 * math.pi))
         self._before = before
         self._before_time_s = time_s
+        self._times = []
         if self.start_time_s == 0.0:
             self.start_time_s = time_s
         if self._integrate:
@@ -101,24 +107,48 @@ class Trajectory:
 
     def sample(self, time_s: float, method: str = SPLINES) -> Sample | None:
         """Return the state at `time_s`, or None before the captured start or with no points."""
-        if not self.points or self._before is None or time_s < self._before_time_s:
+        before = self._before
+        if not self.points or before is None or time_s < self._before_time_s:
             return None
-        dim = len(self._before.positions)
-        first_time = self.point_time_s(0)
+        points = self.points
+        dim = len(before.positions)
+        times = self._times
+        if not times:
+            times = self._times = [self.point_time_s(i) for i in range(len(points))]
+            self._segments = [None] * len(points)
+            self._cursor = 0
+        first_time = times[0]
         if time_s < first_time:
             if method == NONE:
-                return Sample(_fill(self._before, dim), first_time, False)
-            out = interpolate(self._before, self._before_time_s, self.points[0], first_time,
-                              time_s)
-            return Sample(out, first_time, False)
-        for i in range(len(self.points) - 1):
-            t_a, t_b = self.point_time_s(i), self.point_time_s(i + 1)
-            if t_a <= time_s < t_b:
-                if method == NONE:
-                    return Sample(_fill(self.points[i + 1], dim), t_a, False)
-                return Sample(interpolate(self.points[i], t_a, self.points[i + 1], t_b, time_s),
-                              t_a, False)
-        last = _fill(self.points[-1], dim)
-        if self.points[-1].effort:
-            last.effort = list(self.points[-1].effort)
-        return Sample(last, self.end_time_s, True)
+                return Sample(_fill(before, dim), first_time, False)
+            return Sample(self._segment(0).sample(time_s), first_time, False)
+        # Times increase strictly (validated), so at most one segment holds `time_s`; a cycle's
+        # sample is in the segment of the last one or a later one.
+        last = len(times) - 1
+        i = self._cursor if times[self._cursor] <= time_s else 0
+        while i < last and times[i + 1] <= time_s:
+            i += 1
+        if i < last:
+            self._cursor = i
+            t_a = times[i]
+            if method == NONE:
+                return Sample(_fill(points[i + 1], dim), t_a, False)
+            return Sample(self._segment(i + 1).sample(time_s), t_a, False)
+        end = _fill(points[-1], dim)
+        if points[-1].effort:
+            end.effort = list(points[-1].effort)
+        return Sample(end, self.end_time_s, True)
+
+    def _segment(self, index: int) -> Segment:
+        """Return segment `index` (0: from the point before the trajectory), solving it once."""
+        segment = self._segments[index]
+        if segment is None:
+            if index == 0:
+                assert self._before is not None
+                segment = Segment(self._before, self._before_time_s, self.points[0],
+                                  self._times[0])
+            else:
+                segment = Segment(self.points[index - 1], self._times[index - 1],
+                                  self.points[index], self._times[index])
+            self._segments[index] = segment
+        return segment
