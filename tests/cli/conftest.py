@@ -85,10 +85,12 @@ class Cli:
         self.env["PYTHONUNBUFFERED"] = "1"
         self._started: list[Background] = []
 
-    def run(self, *args: str, timeout_s: float = 30.0) -> subprocess.CompletedProcess[str]:
+    def run(
+        self, *args: str, timeout_s: float = 30.0, env: dict[str, str] | None = None
+    ) -> subprocess.CompletedProcess[str]:
         return subprocess.run(
             [sys.executable, "-m", "ar4sim", *args],
-            env=self.env,
+            env={**self.env, **(env or {})},
             capture_output=True,
             text=True,
             timeout=timeout_s,

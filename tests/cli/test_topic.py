@@ -160,3 +160,14 @@ def test_bad_topic_name_is_exit_2(cli: Cli) -> None:
     out = cli.run("topic", "echo", "/no spaces", "--once")
     assert out.returncode == 2
     assert "invalid topic name '/no spaces'" in out.stderr
+
+
+def test_errors_of_the_graph_layer_are_one_line(cli: Cli) -> None:
+    bad_node = cli.run("topic", "pub", "/x", "std_msgs/msg/String", "-n", "bad name", "--once")
+    assert bad_node.returncode == 2
+    assert bad_node.stderr.startswith("error: invalid node name 'bad name'")
+    bad_domain = cli.run("topic", "list", env={"ROS_DOMAIN_ID": "abc"})
+    assert bad_domain.returncode == 1
+    assert bad_domain.stderr == (
+        "error: cannot join the graph: ROS_DOMAIN_ID='abc' is not a domain id (an integer 0..232)\n"
+    )

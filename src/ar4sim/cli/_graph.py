@@ -77,8 +77,31 @@ def command(
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, sys.stdout.fileno())
             return EXIT_OK
+        except Exception as exc:
+            code = _layer_error_code(exc)
+            if code is None:
+                raise
+            _print_error(str(exc))
+            return code
 
     return run
+
+
+def _layer_error_code(exc: Exception) -> int | None:
+    """Return the exit code for an error of the graph or messages layer, None for any other.
+
+    Their messages already say what was wrong; a bad name or value given on the command line
+    can surface as one of them (a node name for `-n`, a parameter value of a file).
+    """
+    graph_errors = sys.modules.get("ar4sim.graph.errors")
+    if graph_errors is not None and isinstance(exc, graph_errors.GraphError):
+        names = sys.modules.get("ar4sim.graph.names")
+        usage = names is not None and isinstance(exc, names.InvalidNameError)
+        return EXIT_USAGE if usage else EXIT_FAILURE
+    msgs_errors = sys.modules.get("ar4sim.msgs.errors")
+    if msgs_errors is not None and isinstance(exc, msgs_errors.MessageError):
+        return EXIT_FAILURE
+    return None
 
 
 def _print_error(text: str) -> None:
