@@ -16,7 +16,7 @@ LINK_6_LENGTH_M = {"mk1": 0.03625, "mk3": 0.041}
 @pytest.fixture(scope="module")
 def system() -> Iterator[System]:
     running = start_system(["annin_ar4_multi_arm", "gazebo.launch.py", "ar_model:=mk1"],
-                           AR4SIM_RTF="0")
+                           AR4SIM_RTF="4")
     try:
         yield running
     finally:

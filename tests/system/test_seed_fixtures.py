@@ -1,8 +1,9 @@
 """The seed's own launch file and its XML twin, run unmodified from ../shared/fixtures.
 
-Each file gets one running system for its checks. These runs set AR4SIM_RTF=0 (as fast as the
-machine allows): every check here waits on simulated time or on output, never on the wall clock,
-and the override must carry through a launch the project did not write.
+Each file gets one running system for its checks. These runs set AR4SIM_RTF=4: every check
+here waits on simulated time or on output, never on the wall clock, and the override must carry
+through a launch the project did not write. (Unpaced, AR4SIM_RTF=0, the world would take a whole
+core and starve the CLI processes that do the checking.)
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ import pytest
 from . import checks
 from .rig import SHARED_FIXTURES, System, seed_fixture, start_system
 
+RTF = 4.0
+
 
 @pytest.fixture(scope="module", params=["gazebo.launch.py", "gazebo.launch.xml"])
 def system(request: pytest.FixtureRequest) -> Iterator[System]:
@@ -22,7 +25,7 @@ def system(request: pytest.FixtureRequest) -> Iterator[System]:
     if path is None:
         pytest.skip(f"the seed's {request.param} is not beside the repository "
                     f"(looked in {SHARED_FIXTURES.resolve()})")
-    running = start_system([str(path)], AR4SIM_RTF="0")
+    running = start_system([str(path)], AR4SIM_RTF=str(RTF))
     try:
         yield running
     finally:
@@ -48,4 +51,6 @@ def test_clock_runs_faster_than_real_time(system: System) -> None:
     second = system.echo_once("/clock")["clock"]
     wall_s = time.monotonic() - start
     sim_s = (second["sec"] - first["sec"]) + (second["nanosec"] - first["nanosec"]) * 1e-9
-    assert sim_s > wall_s, f"AR4SIM_RTF=0: {sim_s:.3f} s simulated in {wall_s:.3f} s of wall time"
+    # Between the two reads lie a whole CLI start-up, so the ratio is well above 1 even with a
+    # busy machine; at the world file's own factor (1.0) it could not pass.
+    assert sim_s > 1.5 * wall_s, f"AR4SIM_RTF={RTF}: {sim_s:.3f} s simulated in {wall_s:.3f} s"
