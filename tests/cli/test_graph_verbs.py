@@ -64,6 +64,16 @@ def test_service_call_reads_the_request_from_stdin(cli: Cli, peer: Background) -
     assert "example_interfaces.srv.AddTwoInts_Response(sum=42)" in out.stdout
 
 
+def test_service_call_at_a_rate_until_ctrl_c(cli: Cli, peer: Background) -> None:
+    caller = cli.start_cli(
+        "service", "call", "/add_two_ints", "example_interfaces/srv/AddTwoInts", "{a: 1, b: 1}",
+        "-r", "20",
+    )  # fmt: skip
+    for _ in range(3):
+        caller.wait_for("example_interfaces.srv.AddTwoInts_Response(sum=2)")
+    assert caller.stop(signal.SIGINT) == 130
+
+
 def test_bad_requests_and_goals_are_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     # Refused before any graph is joined, so these run in the test's own process.
     cases = [

@@ -171,3 +171,26 @@ def test_errors_of_the_graph_layer_are_one_line(cli: Cli) -> None:
     assert bad_domain.stderr == (
         "error: cannot join the graph: ROS_DOMAIN_ID='abc' is not a domain id (an integer 0..232)\n"
     )
+
+
+def test_pub_times_without_waiting(cli: Cli) -> None:
+    out = cli.run(
+        "topic", "pub", "/t", "std_msgs/msg/Int32", "{data: 4}", "-t", "3", "-w", "0", "-r", "50"
+    )
+    assert out.returncode == 0, out.stderr
+    published = [line for line in out.stdout.splitlines() if line.startswith("publishing #")]
+    assert published == [f"publishing #{n}: std_msgs.msg.Int32(data=4)" for n in (1, 2, 3)]
+
+
+def test_a_late_echo_gets_a_latched_message(cli: Cli) -> None:
+    latched = cli.start_cli(
+        "topic", "pub", "/latched", "std_msgs/msg/String", "{data: kept}", "--once", "-w", "0",
+        "--qos-durability", "transient_local", "--keep-alive", "20",
+    )  # fmt: skip
+    latched.wait_for("publishing #1")
+    out = cli.run("topic", "echo", "/latched", "--once", "--timeout", "10")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout == "data: kept\n---\n"
+    info = cli.run("topic", "info", "/latched", "-v").stdout
+    assert "  Durability: TRANSIENT_LOCAL" in info
+    latched.stop()
