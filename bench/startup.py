@@ -1,0 +1,110 @@
+"""Start-up time of the dual-arm system, as a user meets it.
+
+From starting `ar4sim launch annin_ar4_multi_arm gazebo.launch.py` (a new process) until both
+controller managers list joint_state_broadcaster, joint_trajectory_controller and
+gripper_controller as active AND the first /left/joint_states message has arrived. The bench
+watches from a graph node of its own (opened before the launch, on a free loopback port and a
+random domain, as a second terminal would be), polling each manager's list_controllers service
+every 20 ms. Runs 5 times; prints one JSON line: ready_s (median), runs_s, goal_s (2.0).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Any
+
+RUNS = int(os.environ.get("BENCH_RUNS", "5"))
+GOAL_S = 2.0
+TIMEOUT_S = 60.0
+NAMESPACES = ("/left", "/right")
+CONTROLLERS = {"joint_state_broadcaster", "joint_trajectory_controller", "gripper_controller"}
+
+
+def isolate_graph() -> None:
+    """Put the bench's graph on a free loopback port and a domain no user runs."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    os.environ["AR4SIM_ROUTER"] = f"tcp/127.0.0.1:{port}"
+    os.environ["ROS_DOMAIN_ID"] = str(random.randint(201, 230))
+    os.environ.pop("AR4SIM_RTF", None)
+
+
+def one_run(node: Any, executor: Any) -> float:
+    """Start the launch, return the seconds until it is ready, then stop it with Ctrl-C."""
+    first_state: list[float] = []
+    subscription = node.create_subscription(
+        "sensor_msgs/msg/JointState", "/left/joint_states",
+        lambda _msg: first_state or first_state.append(time.perf_counter()), 10,
+    )
+    clients = {ns: node.create_client("controller_manager_msgs/srv/ListControllers",
+                                      f"{ns}/controller_manager/list_controllers")
+               for ns in NAMESPACES}
+    active_at: dict[str, float] = {}
+    pending: dict[str, Any] = {}
+    start = time.perf_counter()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
+        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+    )
+    try:
+        while not (first_state and len(active_at) == len(NAMESPACES)):
+            if time.perf_counter() - start > TIMEOUT_S or proc.poll() is not None:
+                raise SystemExit(f"not ready within {TIMEOUT_S} s (launch exit {proc.poll()})")
+            for ns, client in clients.items():
+                if ns in active_at:
+                    continue
+                future = pending.get(ns)
+                if future is None and client.service_is_ready():
+                    pending[ns] = client.call_async(client.new_request(), timeout_s=1.0)
+                elif future is not None and future.done():
+                    del pending[ns]
+                    if future.exception() is None and {
+                        c.name for c in future.result().controller if c.state == "active"
+                    } >= CONTROLLERS:
+                        active_at[ns] = time.perf_counter()
+            executor.spin_once(timeout_s=0.02)
+        return max(first_state[0], *active_at.values()) - start
+    finally:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(5)
+        node.destroy_subscription(subscription)
+        for client in clients.values():
+            node.destroy_client(client)
+
+
+def main() -> None:
+    isolate_graph()
+    logs = tempfile.TemporaryDirectory(prefix="ar4sim-startup-bench-")
+    os.environ["AR4SIM_LOG_DIR"] = logs.name
+    from ar4sim.graph import Context, Node, SingleThreadedExecutor
+
+    context = Context()
+    try:
+        node = Node(context, "startup_bench")
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        runs = [one_run(node, executor) for _ in range(RUNS)]
+        executor.shutdown()
+    finally:
+        context.close()
+        logs.cleanup()
+    print(json.dumps({"ready_s": round(statistics.median(runs), 3),
+                      "runs_s": [round(r, 3) for r in runs], "goal_s": GOAL_S}))
+
+
+if __name__ == "__main__":
+    main()
