@@ -80,7 +80,8 @@ class Cli:
 
     def __init__(self) -> None:
         self.env = dict(os.environ)
-        self.env["ROS_DOMAIN_ID"] = str(random.randint(100, 230))
+        # Above the range the test session's own domain is drawn from, on a router of its own.
+        self.env["ROS_DOMAIN_ID"] = str(random.randint(201, 232))
         self.env["AR4SIM_ROUTER"] = f"tcp/127.0.0.1:{_free_port()}"
         self.env["PYTHONUNBUFFERED"] = "1"
         self._started: list[Background] = []
