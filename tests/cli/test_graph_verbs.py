@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 from ar4sim.cli.main import main
+from ar4sim.graph.param_files import parse_params_yaml
 
 Background = Cli = Any
 
@@ -211,10 +212,13 @@ def test_param_list_get_set_dump(cli: Cli, peer: Background) -> None:
     changed = cli.run("param", "set", "/demo/cli_peer", "label", "robot")
     assert changed.returncode == 0 and changed.stdout == "Set parameter successful\n"
     assert cli.run("param", "get", "/demo/cli_peer", "label", "--hide-type").stdout == "robot\n"
-    dumped = yaml.safe_load(cli.run("param", "dump", "/demo/cli_peer").stdout)
-    params = dumped["/demo/cli_peer"]["ros__parameters"]
+    text = cli.run("param", "dump", "/demo/cli_peer").stdout
+    params = yaml.safe_load(text)["/demo/cli_peer"]["ros__parameters"]
     assert params["rate"] == 10 and params["gains"] == {"kp": 1.5}
     assert params["flags"] == [True, False] and params["label"] == "robot"
+    # What dump prints is a params file, as nodes read them.
+    flat = parse_params_yaml(text)["/demo/cli_peer"]
+    assert flat["gains.kp"] == 1.5 and flat["label"] == "robot" and flat["flags"] == [True, False]
 
 
 def test_param_load_sets_what_the_file_gives_the_node(
