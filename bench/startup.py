@@ -20,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from typing import Any
 
 RUNS = int(os.environ.get("BENCH_RUNS", "5"))
@@ -39,33 +40,40 @@ def isolate_graph() -> None:
     os.environ.pop("AR4SIM_RTF", None)
 
 
-def one_run(node: Any, executor: Any) -> float:
-    """Start the launch, return the seconds until it is ready, then stop it with Ctrl-C."""
+def wait_until_ready(
+    node: Any, executor: Any, proc: subprocess.Popen[bytes], namespaces: Sequence[str],
+    first_states_of: str | None = None, timeout_s: float = TIMEOUT_S,
+) -> float:
+    """Return the perf_counter time when every manager in `namespaces` lists CONTROLLERS active.
+
+    With `first_states_of` (a namespace), also wait for that arm's first joint_states message.
+    """
     first_state: list[float] = []
-    subscription = node.create_subscription(
-        "sensor_msgs/msg/JointState", "/left/joint_states",
-        lambda _msg: first_state or first_state.append(time.perf_counter()), 10,
-    )
+    subscription = None
+    if first_states_of is not None:
+        subscription = node.create_subscription(
+            "sensor_msgs/msg/JointState", f"{first_states_of}/joint_states",
+            lambda _msg: first_state or first_state.append(time.perf_counter()), 10,
+        )
     clients = {ns: node.create_client("controller_manager_msgs/srv/ListControllers",
                                       f"{ns}/controller_manager/list_controllers")
-               for ns in NAMESPACES}
+               for ns in namespaces}
     active_at: dict[str, float] = {}
     pending: dict[str, Any] = {}
-    start = time.perf_counter()
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
-        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
-    )
+    deadline = time.perf_counter() + timeout_s
     try:
-        while not (first_state and len(active_at) == len(NAMESPACES)):
-            if time.perf_counter() - start > TIMEOUT_S or proc.poll() is not None:
-                raise SystemExit(f"not ready within {TIMEOUT_S} s (launch exit {proc.poll()})")
+        while not ((first_state or subscription is None) and len(active_at) == len(clients)):
+            if time.perf_counter() > deadline or proc.poll() is not None:
+                raise SystemExit(
+                    f"not ready within {timeout_s} s (launch exit {proc.poll()}): "
+                    f"{len(active_at)} of {len(clients)} managers active"
+                )
             for ns, client in clients.items():
                 if ns in active_at:
                     continue
                 future = pending.get(ns)
                 if future is None and client.service_is_ready():
-                    pending[ns] = client.call_async(client.new_request(), timeout_s=1.0)
+                    pending[ns] = client.call_async(client.new_request(), timeout_s=2.0)
                 elif future is not None and future.done():
                     del pending[ns]
                     if future.exception() is None and {
@@ -73,17 +81,35 @@ def one_run(node: Any, executor: Any) -> float:
                     } >= CONTROLLERS:
                         active_at[ns] = time.perf_counter()
             executor.spin_once(timeout_s=0.02)
-        return max(first_state[0], *active_at.values()) - start
+        return max(*first_state, *active_at.values())
     finally:
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(5)
-        node.destroy_subscription(subscription)
+        if subscription is not None:
+            node.destroy_subscription(subscription)
         for client in clients.values():
             node.destroy_client(client)
+
+
+def stop(proc: subprocess.Popen[bytes]) -> None:
+    """Stop a launch with Ctrl-C (SIGINT), killing it if it does not end within 10 s."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(5)
+
+
+def one_run(node: Any, executor: Any) -> float:
+    """Start the launch, return the seconds until it is ready, then stop it with Ctrl-C."""
+    start = time.perf_counter()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
+        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+    )
+    try:
+        return wait_until_ready(node, executor, proc, NAMESPACES, first_states_of="/left") - start
+    finally:
+        stop(proc)
 
 
 def main() -> None:
