@@ -56,7 +56,7 @@ def ensure_chromium() -> str:
 class Browser:
     """One headless chromium with a fresh profile and one page tab."""
 
-    def __init__(self, binary: str, width: int = 1280, height: int = 800) -> None:
+    def __init__(self, binary: str, width: int = 1024, height: int = 640) -> None:
         from websockets.sync.client import connect
 
         self.profile = Path(tempfile.mkdtemp(prefix="ar4sim-chromium-"))
