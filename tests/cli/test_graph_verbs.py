@@ -75,6 +75,20 @@ def test_service_call_at_a_rate_until_ctrl_c(cli: Cli, peer: Background) -> None
     assert caller.stop(signal.SIGINT) == 130
 
 
+def test_a_server_of_another_type_is_named(cli: Cli, peer: Background) -> None:
+    call = cli.run("service", "call", "/add_two_ints", "std_srvs/srv/Trigger", "--timeout", "5")
+    assert call.returncode == 2
+    assert call.stderr == (
+        "error: service /add_two_ints is served as example_interfaces/srv/AddTwoInts, not"
+        " std_srvs/srv/Trigger (`ar4sim service type /add_two_ints` prints it)\n"
+    )
+    goal = cli.run(
+        "action", "send_goal", "/fibonacci", "control_msgs/action/GripperCommand", "--timeout", "5"
+    )
+    assert goal.returncode == 2
+    assert "action /fibonacci is served as example_interfaces/action/Fibonacci" in goal.stderr
+
+
 def test_bad_requests_and_goals_are_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     # Refused before any graph is joined, so these run in the test's own process.
     cases = [

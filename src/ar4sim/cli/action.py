@@ -16,6 +16,7 @@ from ar4sim.cli import _graph
 from ar4sim.cli._graph import (
     EXIT_OK,
     CommandFailedError,
+    UsageError,
     WaitTimeoutError,
     command,
     print_line,
@@ -141,7 +142,16 @@ def _send_goal(args: argparse.Namespace) -> int:
         handle: ClientGoalHandle | None = None
         try:
             print_line("Waiting for an action server to become available...")
-            if not client.wait_for_server(timeout_s=args.timeout):
+            started = time.monotonic()
+            client.wait_for_server(timeout_s=min(_graph.DEFAULT_SPIN_TIME_S, args.timeout or 1e9))
+            others = sorted(set(ctx.graph.actions().get(name, [])) - {type_name})
+            if others:
+                raise UsageError(
+                    f"action {name} is served as {', '.join(others)}, not {type_name}"
+                    f" (`ar4sim action type {name}` prints it)"
+                )
+            left = None if args.timeout is None else args.timeout - (time.monotonic() - started)
+            if not client.wait_for_server(timeout_s=None if left is None else max(0.0, left)):
                 raise WaitTimeoutError(
                     f"no action server for {name} appeared within {float(args.timeout or 0.0)} s"
                 )

@@ -7,7 +7,14 @@ import time
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.cli import _graph
-from ar4sim.cli._graph import EXIT_OK, CommandFailedError, WaitTimeoutError, command, print_line
+from ar4sim.cli._graph import (
+    EXIT_OK,
+    CommandFailedError,
+    UsageError,
+    WaitTimeoutError,
+    command,
+    print_line,
+)
 
 if TYPE_CHECKING:
     from ar4sim.graph import Context
@@ -122,6 +129,7 @@ def _call(args: argparse.Namespace) -> int:
             # A fresh session needs a moment to discover the graph (ros2 asks its daemon).
             client.wait_for_service(timeout_s=min(_graph.DEFAULT_SPIN_TIME_S, args.timeout or 1e9))
             if not client.service_is_ready():
+                _refuse_other_type(ctx, name, type_name)
                 print_line("waiting for service to become available...")
                 if not client.wait_for_service(timeout_s=args.timeout):
                     raise WaitTimeoutError(
@@ -138,6 +146,16 @@ def _call(args: argparse.Namespace) -> int:
         finally:
             node.destroy_node()
     return EXIT_OK
+
+
+def _refuse_other_type(ctx: Context, name: str, type_name: str) -> None:
+    """Fail at once where the servers of `name` serve another type: no answer would ever come."""
+    others = sorted({e.type_name for e in ctx.graph.service_servers(name)} - {type_name})
+    if others:
+        raise UsageError(
+            f"service {name} is served as {', '.join(others)}, not {type_name}"
+            f" (`ar4sim service type {name}` prints it)"
+        )
 
 
 def call_service(client: Client, request: Any, timeout_s: float | None) -> Any:
