@@ -52,6 +52,14 @@ def test_echo_of_an_unknown_field_lists_the_fields(cli: Cli, talker: Background)
     assert "String has no field 'nope'; its fields: data" in out.stderr
 
 
+def test_echo_with_another_type_than_published_is_refused(cli: Cli, talker: Background) -> None:
+    out = cli.run("topic", "echo", "/chatter", "std_msgs/msg/Int32", "--once", "--timeout", "5")
+    assert out.returncode == 2
+    assert out.stderr.startswith(
+        "error: topic /chatter is published as std_msgs/msg/String, not std_msgs/msg/Int32"
+    )
+
+
 def test_list_shows_the_topic_and_its_type(cli: Cli, talker: Background) -> None:
     out = cli.run("topic", "list")
     assert out.returncode == 0, out.stderr

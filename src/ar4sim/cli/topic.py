@@ -337,7 +337,19 @@ def _topic_type(ctx: Context, name: str, given: str | None, timeout_s: float | N
     """Return the message type to use on `name`: the given one, else the one the graph shows."""
     store = _graph.message_store()
     if given is not None:
-        return _graph.resolve_type(store, given, "msg")
+        type_name = _graph.resolve_type(store, given, "msg")
+        _graph.settle(
+            min(_graph.DEFAULT_SPIN_TIME_S, timeout_s or 1e9),
+            lambda: _publisher_types(ctx, name) is not None,
+        )
+        offered = _publisher_types(ctx, name) or [type_name]
+        if type_name not in offered:
+            # Another type's data never matches this subscription: say so instead of waiting.
+            raise UsageError(
+                f"topic {name} is published as {', '.join(offered)}, not {type_name}"
+                f" (`ar4sim topic type {name}` prints it)"
+            )
+        return type_name
     types = _graph.wait_until(
         lambda: _publisher_types(ctx, name), timeout_s, f"publisher on {name}"
     )
