@@ -1,4 +1,4 @@
-"""`ar4sim interface`: list and show the interface types ar4sim knows, as `ros2 interface`."""
+"""`ar4sim interface`: list, packages, package, proto and show, as `ros2 interface` prints them."""
 
 from __future__ import annotations
 

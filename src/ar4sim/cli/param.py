@@ -1,4 +1,4 @@
-"""`ar4sim param`: list, get, set and dump, over the nodes' rcl_interfaces parameter services.
+"""`ar4sim param`: list, get, set, describe, load and dump, over the nodes' parameter services.
 
 Syntax and output are those of `ros2 param`; `dump` prints a params file (`/node:` →
 `ros__parameters:` → nested names) that `--params-file` reads back.

@@ -1,4 +1,4 @@
-"""`ar4sim service`: list, type and call, with the syntax and output of `ros2 service`."""
+"""`ar4sim service`: list, type, find and call, with the syntax and output of `ros2 service`."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""`ar4sim topic`: list, info, type, echo, pub and hz, with the syntax and output of ros2 topic."""
+"""`ar4sim topic`: list, info, type, find, echo, pub and hz, with the output of `ros2 topic`."""
 
 from __future__ import annotations
 
