@@ -129,3 +129,32 @@ def test_record_video_writes_a_playable_mp4(world: WorldProcess, tmp_path: Path)
     assert meta["size"] == (320, 240)
     first = np.frombuffer(next(reader), dtype=np.uint8).reshape(240, 320, 3)
     assert yellow_blobs(first, min_pixels=50), "the video's first frame shows no arm"
+
+
+def test_the_viewer_draws_the_world_models_from_the_scene_service(
+    world: WorldProcess, free_port: int
+) -> None:
+    import time
+
+    from ar4sim.graph import Context
+    from ar4sim.viewer.app import Viewer, ViewerOptions
+
+    context = Context()
+    viewer = Viewer(context, ViewerOptions(port=free_port))
+    try:
+        drawing = viewer.world_models
+        deadline = time.monotonic() + 20
+        while "crate::link" not in drawing.names.values() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        bodies = {name: body for body, name in drawing.names.items()}
+        assert "crate::link" in bodies, drawing.names
+        deadline = time.monotonic() + 10
+        frame = drawing.bodies[bodies["crate::link"]]
+        while tuple(frame.position) == (0.0, 0.0, 0.0) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert tuple(frame.position) == pytest.approx((0.0, 0.6, 0.1))
+        # This world's arms publish no robot_description: they are drawn from the world too.
+        assert "left_arm/link_3" in bodies and "right_arm/base_link" in bodies
+    finally:
+        viewer.close()
+        context.close()

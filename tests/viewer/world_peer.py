@@ -1,4 +1,4 @@
-"""A world server (with its scene service) holding two AR4 arms, as a process of its own.
+"""A world server (with its scene service) holding two AR4 arms and a crate, as a process.
 
 Run as a script: prints `ready` once serving, moves the left arm's joint_1 to 1.0 rad when a
 line `turn` arrives on stdin, and stops at end of input.
@@ -16,6 +16,11 @@ from ar4sim.sim.pose import Pose
 from ar4sim.sim.world import World
 from ar4sim.sim.world_server import WorldServer
 
+# A blue box behind the arms: a world model that is no robot.
+CRATE = """<sdf version="1.6"><model name="crate"><static>true</static><link name="link">
+<visual name="v"><geometry><box><size>0.2 0.2 0.2</size></box></geometry>
+<material><diffuse>0 0 1 1</diffuse></material></visual></link></model></sdf>"""
+
 
 def main() -> None:
     share = get_package_share_directory
@@ -26,6 +31,7 @@ def main() -> None:
     # Without controllers the arms hold still only in the world's zero gravity: enough here.
     world.spawn_urdf("/left_arm", urdf, Pose((-0.5, 0.0, 0.0)))
     world.spawn_urdf("/right_arm", urdf, Pose((0.5, 0.0, 0.0)))
+    world.spawn_sdf("crate", CRATE, Pose((0.0, 0.6, 0.1)))
     context = Context()
     server = WorldServer(context, world)
     executor = MultiThreadedExecutor(num_threads=2)

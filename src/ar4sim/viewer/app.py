@@ -1,7 +1,9 @@
 """The web viewer: a viser page showing every robot of the graph, live, in one world frame.
 
-Three threads: the executor (graph callbacks), viser's server, and the viewer's own loop, which
-finds robots, draws new descriptions and sends changed link poses `rate_hz` times a second.
+Four threads: the executor (graph callbacks), viser's server, the viewer's own loop, which
+finds robots, draws new descriptions and sends changed link poses `rate_hz` times a second, and
+the world loop, which draws the world's other models from its scene service `WORLD_RATE_HZ`
+times a second (the service call may block; the pose loop never waits for it).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from ar4sim.viewer.graph_feed import GraphFeed, RobotFeed, model_for
 from ar4sim.viewer.robot_visuals import RobotVisuals, robot_visuals
 from ar4sim.viewer.scene import RobotDrawing, pose_of
 from ar4sim.viewer.tf_buffer import Matrix
+from ar4sim.viewer.world_models import WorldModelsDrawing
 
 if TYPE_CHECKING:
     from ar4sim.graph import Context
@@ -29,6 +32,7 @@ NODE_NAME = "rviz2"
 DISCOVER_PERIOD_S = 0.5
 CONTROLLERS_PERIOD_S = 1.0
 MODEL_AXES_LENGTH_M = 0.1
+WORLD_RATE_HZ = 5.0
 
 
 @dataclass(frozen=True)
@@ -98,12 +102,14 @@ class Viewer:
         self._robots: dict[str, _Robot] = {}
         self._models: dict[str, Any] = {}
         self._setup_scene()
+        self.world_models = WorldModelsDrawing(self.server.scene)
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
         self._stop = threading.Event()
         self._threads = [
             threading.Thread(target=self._executor.spin, name="rviz2 executor", daemon=True),
             threading.Thread(target=self._loop, name="rviz2 loop", daemon=True),
+            threading.Thread(target=self._world_loop, name="rviz2 world", daemon=True),
         ]
         for thread in self._threads:
             thread.start()
@@ -192,6 +198,34 @@ class Viewer:
         self.stats.busy_ticks += int(sent > 0)
         self.stats.poses_sent += sent
         return sent
+
+    def _world_loop(self) -> None:
+        from ar4sim.viewer.remote_world import RemoteWorld, world_names
+
+        remote: RemoteWorld | None = None
+        drawn_for: tuple[int, tuple[str, ...]] = (0, ())
+        last_error = ""
+        while not self._stop.wait(1.0 / WORLD_RATE_HZ):
+            names = world_names(self.node.context)
+            if not names:
+                continue
+            if remote is None or remote.name not in names:
+                remote = RemoteWorld(self.node, names[0])
+            try:
+                remote.refresh(timeout_s=2.0)
+                robots = tuple(sorted(m for m in (model_for(ns, list(self.feed.model_poses()))
+                                                  for ns in list(self._robots)) if m))
+                with self.server.atomic():
+                    if (remote.generation, robots) != drawn_for:
+                        self.world_models.rebuild(remote.model, remote.generation, robots)
+                        drawn_for = (remote.generation, robots)
+                    self.world_models.update(remote.data)
+                last_error = ""
+            except Exception as exc:  # noqa: BLE001 - the world may come and go; the page stays
+                text = f"world '{remote.name}': {type(exc).__name__}: {exc}"
+                if text != last_error:
+                    self.logger.warning(text)
+                    last_error = text
 
     def _draw(self, feed: RobotFeed, old: _Robot | None) -> _Robot | None:
         try:
