@@ -6,7 +6,6 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -54,12 +53,17 @@ def _xvfb() -> str:
 @pytest.mark.timeout(90)
 def test_with_a_display_the_window_follows_the_world_and_its_spawns(tmp_path: Path) -> None:
     xvfb = _xvfb()
-    display = f":{os.getpid() % 400 + 100}"
-    server = subprocess.Popen([xvfb, display, "-screen", "0", "1024x768x24", "+extension",
-                               "GLX", "+render", "-noreset"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    read, write = os.pipe()
+    # -displayfd: Xvfb picks a free display and writes its number to `write`.
+    server = subprocess.Popen([xvfb, "-displayfd", str(write), "-screen", "0", "1024x768x24",
+                               "+extension", "GLX", "+render", "-noreset"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              pass_fds=(write,))
+    os.close(write)
     try:
-        time.sleep(1.0)
+        with os.fdopen(read) as numbers:
+            display = ":" + numbers.readline().strip()
+        assert display != ":", "Xvfb gave no display number"
         env = dict(os.environ, DISPLAY=display, LIBGL_ALWAYS_SOFTWARE="1")
         env.pop("MUJOCO_GL", None)
         done = subprocess.run([sys.executable, str(HERE / "window_peer.py")], env=env,

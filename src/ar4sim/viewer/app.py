@@ -149,6 +149,7 @@ class Viewer:
         period = 1.0 / self.options.rate_hz
         next_discover = next_controllers = 0.0
         next_tick = time.monotonic()
+        last_error = ""
         while not self._stop.is_set():
             now = time.monotonic()
             try:
@@ -163,8 +164,12 @@ class Viewer:
                     for robot in self._robots.values():
                         robot.panel.refresh_controllers()
                 self.tick()
+                last_error = ""
             except Exception as exc:  # noqa: BLE001 - the page must outlive one bad update
-                self.logger.error(f"viewer update failed: {type(exc).__name__}: {exc}")
+                text = f"viewer update failed: {type(exc).__name__}: {exc}"
+                if text != last_error:  # said once, not 60 times a second
+                    self.logger.error(text)
+                    last_error = text
             next_tick += period
             self._stop.wait(max(0.0, next_tick - time.monotonic()))
             if time.monotonic() - next_tick > 1.0:
