@@ -207,10 +207,11 @@ class MujocoSystem(HardwareComponent):
     # -- loop -------------------------------------------------------------------------------
     def read(self, time_s: float, period_s: float) -> ReturnType:
         """Copy joint positions, velocities and efforts from the world into the states."""
-        if not self._resolve():
+        if self._generation != self._world.generation and not self._resolve():
             return ReturnType.ERROR
         data = self._world.data
-        qpos, qvel = data.qpos, data.qvel
+        # Whole arrays as floats at once: cheaper than a numpy scalar per value.
+        qpos, qvel = data.qpos.tolist(), data.qvel.tolist()
         for joint in self._joints:
             if joint.position_state is not None:
                 joint.position_state.set_value(qpos[joint.qpos])
@@ -223,28 +224,34 @@ class MujocoSystem(HardwareComponent):
 
     def write(self, time_s: float, period_s: float) -> ReturnType:
         """Take the commands: servo set-points now, per-step drives from the next step on."""
-        if not self._resolve():
+        if self._generation != self._world.generation and not self._resolve():
             return ReturnType.ERROR
         ctrl = self._world.data.ctrl
         isnan = math.isnan
+        nan = math.nan
         for joint in self._joints:
-            position = _value(joint.position_command)
+            handle = joint.position_command
+            position = nan if handle is None else handle.get_value()
             if not isnan(position):
                 position = min(max(position, joint.lower), joint.upper)
             joint.position_target = position
-            joint.velocity_target = _value(joint.velocity_command)
-            joint.effort_target = _value(joint.effort_command)
-            if joint.actuator >= 0:
-                # The model's servo does the driving: position set-point, else velocity.
-                target = position if not isnan(position) else joint.velocity_target
-                if isnan(target):
-                    continue
-                velocity = joint.velocity_target
-                if joint.servo_lead_s > 0.0 and not isnan(position) and not isnan(velocity):
-                    velocity = min(max(velocity, -joint.max_velocity), joint.max_velocity)
-                    target = position + joint.servo_lead_s * velocity
-                    target = min(max(target, joint.lower), joint.upper)
-                ctrl[joint.actuator] = target
+            handle = joint.velocity_command
+            velocity = nan if handle is None else handle.get_value()
+            joint.velocity_target = velocity
+            handle = joint.effort_command
+            joint.effort_target = nan if handle is None else handle.get_value()
+            if joint.actuator < 0:
+                continue
+            # The model's servo does the driving: position set-point, else velocity.
+            if isnan(position):
+                if not isnan(velocity):
+                    ctrl[joint.actuator] = velocity
+                continue
+            if joint.servo_lead_s > 0.0 and not isnan(velocity):
+                velocity = min(max(velocity, -joint.max_velocity), joint.max_velocity)
+                position = min(max(position + joint.servo_lead_s * velocity, joint.lower),
+                               joint.upper)
+            ctrl[joint.actuator] = position
         return ReturnType.OK
 
     def _apply(self, world: World) -> None:
@@ -332,10 +339,6 @@ def _servo_lead_s(model: object, actuator: int) -> float:
         return 0.0
     kp, kv = -float(m.actuator_biasprm[actuator][1]), -float(m.actuator_biasprm[actuator][2])
     return kv / kp if kp > 0.0 and kv > 0.0 else 0.0
-
-
-def _value(handle: CommandInterface | None) -> float:
-    return math.nan if handle is None else handle.get_value()
 
 
 def sim_hardware(

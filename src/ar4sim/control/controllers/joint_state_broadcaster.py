@@ -46,6 +46,12 @@ class DynamicJointStateSample:
     values: list[list[float]]
 
 
+# field index lists, dynamic rows, dynamic joint names, dynamic interface names (activation)
+_Slots = tuple[tuple[list[int], list[int], list[int]], list[list[int]], list[str], list[list[str]]]
+# stamp, values, (names, extra joint count, frame, dynamic flag) of the parameters, slots
+_Taken = tuple[float, list[float], tuple[list[str], int, str, bool], _Slots]
+
+
 class JointStateBroadcaster(ControllerInterface):
     """Reads state interfaces and reports them as joint states."""
 
@@ -71,8 +77,13 @@ class JointStateBroadcaster(ControllerInterface):
 
     def __init__(self) -> None:
         super().__init__()
-        self.joint_state: JointStateSample | None = None
-        self.dynamic_joint_state: DynamicJointStateSample | None = None
+        # The last cycle's raw values; the samples are built from them when first asked for,
+        # so a cycle nobody listens to costs a copy of the values and no messages.
+        self._taken: _Taken | None = None
+        # Each sample with the values it was built from: a reader in another thread never
+        # keeps a sample of an older cycle.
+        self._joint_state: tuple[_Taken, JointStateSample] | None = None
+        self._dynamic_joint_state: tuple[_Taken, DynamicJointStateSample] | None = None
         self.on_state: Callable[[JointStateSample, DynamicJointStateSample | None], None] | None
         self.on_state = None
         """Called each cycle with both samples (the graph side publishes them); must not block."""
@@ -81,6 +92,12 @@ class JointStateBroadcaster(ControllerInterface):
         self._dyn_names: list[str] = []
         self._dyn_ifaces: list[list[str]] = []
         self._dyn_slots: list[tuple[int, int]] = []
+        # Built at activation for the loop: per published field, the index of each joint's
+        # value in the state values (the index past the end reads NaN), and per dynamic row
+        # the indices of its values.
+        self._slots: _Slots = (([], [], []), [], [], [])
+        self._layout_key: object = None
+        self._layout: tuple[list[str], int, str, bool] = ([], 0, "", False)
 
     def _by_interfaces(self) -> bool:
         return bool(self.params.strings("joints")) and bool(self.params.strings("interfaces"))
@@ -134,37 +151,71 @@ class JointStateBroadcaster(ControllerInterface):
                 names = sorted(n for n in names if n in moving)
         self._names = names
         self._slots_by_joint = [per_joint[n] for n in names]
+        missing = len(self.state_interfaces)
+        by_field = [[slots.get(field_index, missing) for slots in self._slots_by_joint]
+                    for field_index in range(3)]
+        dyn_rows: list[list[int]] = [[] for _ in self._dyn_ifaces]
+        for k, (row, _col) in enumerate(self._dyn_slots):
+            dyn_rows[row].append(k)
+        self._slots = ((by_field[0], by_field[1], by_field[2]), dyn_rows, self._dyn_names,
+                       self._dyn_ifaces)
+        self._layout_key = None
         return CallbackReturn.SUCCESS
+
+    def _current_layout(self) -> tuple[list[str], int, str, bool]:
+        """Return names, extra joint count, frame and the dynamic flag of the parameters now."""
+        if self._layout_key is not self.params:
+            extra = self.params.strings("extra_joints")
+            self._layout = (self.joint_names, len(extra), self.params.text("frame_id"),
+                            self.params.flag("publish_dynamic_joint_states"))
+            self._layout_key = self.params
+        return self._layout
 
     @property
     def joint_names(self) -> list[str]:
         """Return the names `/joint_states` carries, extra joints included."""
         return [*self._names, *self.params.strings("extra_joints")]
 
+    @property
+    def joint_state(self) -> JointStateSample | None:
+        """Return the last cycle's `/joint_states` sample (None before the first cycle)."""
+        taken, built = self._taken, self._joint_state
+        if taken is None:
+            return None
+        if built is not None and built[0] is taken:
+            return built[1]
+        time_s, values, (names, extra, frame, _dynamic), (by_field, _, _, _) = taken
+        zeros = [0.0] * extra
+        position, velocity, effort = ([values[k] for k in slots] + zeros for slots in by_field)
+        sample = JointStateSample(time_s, frame, list(names), position, velocity, effort)
+        self._joint_state = (taken, sample)
+        return sample
+
+    @property
+    def dynamic_joint_state(self) -> DynamicJointStateSample | None:
+        """Return the last cycle's `/dynamic_joint_states` sample (None when not published)."""
+        taken, built = self._taken, self._dynamic_joint_state
+        if taken is None or not taken[2][3]:
+            return None
+        if built is not None and built[0] is taken:
+            return built[1]
+        time_s, values, (_names, _extra, frame, _dynamic), (_, dyn_rows, joints, ifaces) = taken
+        rows = [[values[k] for k in row] for row in dyn_rows]
+        sample = DynamicJointStateSample(time_s, frame, list(joints), [list(i) for i in ifaces],
+                                         rows)
+        self._dynamic_joint_state = (taken, sample)
+        return sample
+
     def update(self, time_s: float, period_s: float) -> ReturnType:
-        """Build this cycle's joint-state samples."""
+        """Take this cycle's state values; the joint-state samples are built from them."""
         values = [s.get_value() for s in self.state_interfaces]
-        fields: list[list[float]] = [[], [], []]
-        for slots in self._slots_by_joint:
-            for field_index in range(3):
-                k = slots.get(field_index)
-                fields[field_index].append(values[k] if k is not None else math.nan)
-        extra = self.params.strings("extra_joints")
-        for field_index in range(3):
-            fields[field_index].extend([0.0] * len(extra))
-        frame = self.params.text("frame_id")
-        self.joint_state = JointStateSample(time_s, frame, self.joint_names, *fields)
-        dynamic = None
-        if self.params.flag("publish_dynamic_joint_states"):
-            rows: list[list[float]] = [[0.0] * len(i) for i in self._dyn_ifaces]
-            for (row, col), value in zip(self._dyn_slots, values, strict=True):
-                rows[row][col] = value
-            dynamic = DynamicJointStateSample(time_s, frame, list(self._dyn_names),
-                                              [list(i) for i in self._dyn_ifaces], rows)
-        self.dynamic_joint_state = dynamic
+        values.append(math.nan)  # what a joint without the field's interface reads
+        self._taken = (time_s, values, self._current_layout(), self._slots)
         if self.on_state is not None:
             try:
-                self.on_state(self.joint_state, dynamic)
+                joint_state = self.joint_state
+                assert joint_state is not None
+                self.on_state(joint_state, self.dynamic_joint_state)
             except Exception as exc:  # publishing is best effort, the loop goes on
                 self.logger.debug("joint state hook failed: %s", exc)
         return ReturnType.OK

@@ -116,6 +116,9 @@ class QueryStateResult:
 
 
 TrajectoryGoalHandle = GoalHandle[TrajectoryGoal, TrajectoryResult, TrajectoryFeedback]
+# stamp, reference, error, measured state, command values by type, speed scaling, start time
+_StateParts = tuple[float, TrajectoryPoint, TrajectoryPoint, TrajectoryPoint,
+                    dict[str, list[float]], float, float | None]
 
 
 @dataclass
@@ -125,6 +128,23 @@ class _Pending:
     trajectory: JointTrajectory
     tolerances: SegmentTolerances | None
     holding: bool
+
+
+@dataclass(frozen=True)
+class _LoopSettings:
+    """What the loop reads of the parameters each cycle, taken once per parameter set."""
+
+    method: str
+    speed_scaling: float
+    start_from_command: bool
+    integrate: bool
+    use_pid: bool
+    period_s: float
+    gains: tuple[dict[str, float], ...]
+
+
+_GAINS = ("p", "i", "d", "i_clamp", "i_clamp_max", "i_clamp_min", "ff_velocity_scale",
+          "u_clamp_max", "u_clamp_min")
 
 
 class _Pid:
@@ -222,7 +242,16 @@ class JointTrajectoryController(ControllerInterface):
         self._last_command = TrajectoryPoint()
         self._pids: list[_Pid] = []
         self._cmd_timeout_s = 0.0
-        self.state_sample: ControllerStateSample | None = None
+        # Per parameter set (and manager rate) and per joint limits: the loop runs 60+ times a
+        # second and would otherwise look the same names up every cycle.
+        self._settings_key: tuple[object, int] | None = None
+        self._settings_cache: _LoopSettings | None = None
+        self._wraps_key: tuple[object, tuple[str, ...]] | None = None
+        self._wraps: list[bool] = []
+        # The last cycle's parts of `state_sample`, which is built from them when first asked
+        # for (a cycle nobody listens to builds no message), with the sample built from them.
+        self._state_parts: _StateParts | None = None
+        self._state_built: tuple[_StateParts, ControllerStateSample] | None = None
         self.on_state: Callable[[ControllerStateSample], None] | None = None
         """Called with each cycle's state (the graph side publishes it); must not block."""
 
@@ -265,6 +294,7 @@ class JointTrajectoryController(ControllerInterface):
         self._state_types = [s for s in order if s in states]
         self._pids = [_Pid() for _ in self._joints]
         self._tolerances = default_tolerances(self.params, self._joints)
+        self._settings_key = None
         return CallbackReturn.SUCCESS
 
     def command_interface_configuration(self) -> InterfaceConfiguration:
@@ -395,6 +425,30 @@ class JointTrajectoryController(ControllerInterface):
         return True
 
     @property
+    def state_sample(self) -> ControllerStateSample | None:
+        """Return what `~/controller_state` carries for the last cycle (None before one)."""
+        parts, built = self._state_parts, self._state_built
+        if parts is None:
+            return None
+        if built is not None and built[0] is parts:
+            return built[1]
+        time_s, reference, error, current, outputs, speed_scaling, start_s = parts
+        output = TrajectoryPoint()
+        isfinite = math.isfinite
+        if all(all(map(isfinite, vs)) for vs in outputs.values()):
+            output = TrajectoryPoint(outputs.get(HW_IF_POSITION, []),
+                                     outputs.get(HW_IF_VELOCITY, []),
+                                     outputs.get(HW_IF_ACCELERATION, []),
+                                     outputs.get(HW_IF_EFFORT, []))
+        feedback = current.copy()
+        if start_s is not None:
+            feedback.time_from_start_s = time_s - start_s
+        sample = ControllerStateSample(time_s, list(self._joints), reference, feedback, error,
+                                       output, speed_scaling)
+        self._state_built = (parts, sample)
+        return sample
+
+    @property
     def active_goal(self) -> TrajectoryGoalHandle | None:
         """Return the goal being executed, if any."""
         return self._goal
@@ -472,18 +526,46 @@ class JointTrajectoryController(ControllerInterface):
         return point
 
     def _continuous(self) -> list[bool]:
-        return [bool(self.joint_limits.get(j) and self.joint_limits[j].is_continuous)
-                for j in self._joints]
+        key = (self.joint_limits, tuple(self._joints))
+        if self._wraps_key is None or self._wraps_key[0] is not key[0] or (
+                self._wraps_key[1] != key[1]):
+            self._wraps = [bool(self.joint_limits.get(j) and self.joint_limits[j].is_continuous)
+                           for j in self._joints]
+            self._wraps_key = key
+        return self._wraps
+
+    def _settings(self) -> _LoopSettings:
+        """Return the loop's parameters, read again only when the parameters were replaced."""
+        key = self._settings_key
+        if (key is not None and key[0] is self.params and key[1] == self.cm_update_rate
+                and self._settings_cache is not None):
+            return self._settings_cache
+        params = self.params
+        use_pid = self._use_pid
+        settings = _LoopSettings(
+            method=params.text("interpolation_method"),
+            speed_scaling=params.double("speed_scaling.initial_scaling_factor"),
+            start_from_command=(params.flag("interpolate_from_desired_state")
+                                or params.flag("open_loop_control")),
+            integrate=params.flag("allow_integration_in_goal_trajectories"),
+            use_pid=use_pid,
+            period_s=self.update_period_s,
+            gains=tuple({g: params.double(f"gains.{joint}.{g}") for g in _GAINS}
+                        for joint in self._joints) if use_pid else (),
+        )
+        self._settings_key = (params, self.cm_update_rate)
+        self._settings_cache = settings
+        return settings
 
     def _error(self, desired: TrajectoryPoint, current: TrajectoryPoint) -> TrajectoryPoint:
         dim = len(self._joints)
         wraps = self._continuous()
-        pos = []
-        for k in range(dim):
-            e = desired.positions[k] - current.positions[k]
-            if wraps[k]:
-                e = math.remainder(e, 2.0 * math.pi)
-            pos.append(e)
+        want, have = desired.positions, current.positions
+        pos = [want[k] - have[k] for k in range(dim)]
+        if True in wraps:
+            for k in range(dim):
+                if wraps[k]:
+                    pos[k] = math.remainder(pos[k], 2.0 * math.pi)
         vel = [0.0] * dim
         acc = [0.0] * dim
         if current.velocities and (HW_IF_VELOCITY in self._cmd_types
@@ -502,11 +584,12 @@ class JointTrajectoryController(ControllerInterface):
     def update(self, time_s: float, period_s: float) -> ReturnType:
         """Run one cycle of the trajectory controller."""
         self._now_s = time_s
+        settings = self._settings()
         with self._lock:
             pending, self._pending = self._pending, None
             if pending is not None:
-                self._traj = Trajectory(pending.trajectory, self._continuous(),
-                                        self.params.flag("allow_integration_in_goal_trajectories"))
+                self._traj = Trajectory(pending.trajectory, list(self._continuous()),
+                                        settings.integrate)
                 if pending.tolerances is not None:
                     self._tolerances_active = pending.tolerances
                 else:
@@ -515,23 +598,20 @@ class JointTrajectoryController(ControllerInterface):
             holding = self._holding
         self._current = self._read_state()
         traj = self._traj
-        dim = len(self._joints)
-        reference = TrajectoryPoint(list(self._current.positions), [0.0] * dim, [0.0] * dim)
-        error = TrajectoryPoint([0.0] * dim, [0.0] * dim, [0.0] * dim)
+        reference: TrajectoryPoint | None = None
+        error: TrajectoryPoint | None = None
         if traj is not None:
             first_sample = False
             if not traj.sampled_already:
                 first_sample = True
-                open_loop = (self.params.flag("interpolate_from_desired_state")
-                             or self.params.flag("open_loop_control"))
-                traj.set_point_before(time_s, self._last_command if open_loop else self._current)
+                traj.set_point_before(
+                    time_s, self._last_command if settings.start_from_command else self._current)
                 self._traj_time_s = time_s
             else:
-                self._traj_time_s += period_s * self.params.double(
-                    "speed_scaling.initial_scaling_factor")
-            method = self.params.text("interpolation_method")
+                self._traj_time_s += period_s * settings.speed_scaling
+            method = settings.method
             ref_sample = traj.sample(self._traj_time_s, method)
-            step = self.update_period_s or period_s
+            step = settings.period_s or period_s
             next_sample = traj.sample(self._traj_time_s + step, method)
             if ref_sample is not None and next_sample is not None:
                 reference = ref_sample.point
@@ -540,7 +620,11 @@ class JointTrajectoryController(ControllerInterface):
                 self._cycle(time_s, period_s, traj, ref_sample.segment_start_s,
                             ref_sample.past_end, first_sample, reference, error,
                             next_sample.point, goal, holding)
-        self._publish(time_s, reference, error)
+        if reference is None or error is None:
+            dim = len(self._joints)
+            reference = TrajectoryPoint(list(self._current.positions), [0.0] * dim, [0.0] * dim)
+            error = TrajectoryPoint([0.0] * dim, [0.0] * dim, [0.0] * dim)
+        self._publish(time_s, reference, error, settings)
         return ReturnType.OK
 
     def _cycle(
@@ -566,16 +650,19 @@ class JointTrajectoryController(ControllerInterface):
         path_violated = False
         outside_goal = False
         within_goal_time = True
-        for k in range(len(self._joints)):
-            e = (error.positions[k], error.velocities[k], error.accelerations[k])
-            if (not past_end or first_sample) and not holding and k < len(tol.state) and not (
-                within(e, tol.state[k])
-            ):
-                path_violated = True
-            if past_end and not holding and k < len(tol.goal) and not within(e, tol.goal[k]):
-                outside_goal = True
-                if tol.goal_time_s > 0.0 and time_past_end > tol.goal_time_s:
-                    within_goal_time = False
+        check_path = (not past_end or first_sample) and not holding
+        check_goal = past_end and not holding
+        if check_path or check_goal:
+            state_tol, goal_tol = tol.state, tol.goal
+            ep, ev, ea = error.positions, error.velocities, error.accelerations
+            for k in range(len(self._joints)):
+                e = (ep[k], ev[k], ea[k])
+                if check_path and k < len(state_tol) and not within(e, state_tol[k]):
+                    path_violated = True
+                if check_goal and k < len(goal_tol) and not within(e, goal_tol[k]):
+                    outside_goal = True
+                    if tol.goal_time_s > 0.0 and time_past_end > tol.goal_time_s:
+                        within_goal_time = False
         if not path_violated and within_goal_time:
             self._write(command, reference, error, period_s)
             self._last_command = command
@@ -615,12 +702,11 @@ class JointTrajectoryController(ControllerInterface):
                error: TrajectoryPoint, period_s: float) -> None:
         dim = len(self._joints)
         vel_next = command.velocities or [0.0] * dim
-        if self._use_pid:
+        settings = self._settings()
+        if settings.use_pid:
             out = []
-            for k, joint in enumerate(self._joints):
-                gains = {g: self.params.double(f"gains.{joint}.{g}") for g in (
-                    "p", "i", "d", "i_clamp", "i_clamp_max", "i_clamp_min", "ff_velocity_scale",
-                    "u_clamp_max", "u_clamp_min")}
+            for k in range(dim):
+                gains = settings.gains[k]
                 u = gains["ff_velocity_scale"] * vel_next[k] + self._pids[k].compute(
                     gains, error.positions[k], error.velocities[k], period_s)
                 if self._cmd_types == [HW_IF_EFFORT] and command.effort:
@@ -630,33 +716,30 @@ class JointTrajectoryController(ControllerInterface):
             for h, u in zip(handles, out, strict=True):
                 h.set_value(u)
             return
-        values = {
-            HW_IF_POSITION: command.positions,
-            HW_IF_VELOCITY: vel_next,
-            HW_IF_ACCELERATION: command.accelerations or [0.0] * dim,
-            HW_IF_EFFORT: command.effort or [0.0] * dim,
-        }
         for t, handles in self._cmd.items():
-            for h, v in zip(handles, values[t], strict=True):
+            if t == HW_IF_POSITION:
+                values = command.positions
+            elif t == HW_IF_VELOCITY:
+                values = vel_next
+            elif t == HW_IF_ACCELERATION:
+                values = command.accelerations or [0.0] * dim
+            else:
+                values = command.effort or [0.0] * dim
+            for h, v in zip(handles, values, strict=True):
                 h.set_value(v)
 
-    def _publish(self, time_s: float, reference: TrajectoryPoint, error: TrajectoryPoint) -> None:
-        output = TrajectoryPoint()
-        values = {t: [h.get_value() for h in hs] for t, hs in self._cmd.items()}
-        if all(math.isfinite(v) for vs in values.values() for v in vs):
-            output = TrajectoryPoint(values.get(HW_IF_POSITION, []),
-                                     values.get(HW_IF_VELOCITY, []),
-                                     values.get(HW_IF_ACCELERATION, []),
-                                     values.get(HW_IF_EFFORT, []))
-        feedback = self._current.copy()
-        if self._traj is not None and self._traj.sampled_already:
-            feedback.time_from_start_s = time_s - self._traj.start_time_s
-        sample = ControllerStateSample(
-            time_s, list(self._joints), reference, feedback, error, output,
-            self.params.double("speed_scaling.initial_scaling_factor"))
-        self.state_sample = sample
+    def _publish(self, time_s: float, reference: TrajectoryPoint, error: TrajectoryPoint,
+                 settings: _LoopSettings) -> None:
+        # The command values are taken now: the resource manager may clamp them after update.
+        outputs = {t: [h.get_value() for h in hs] for t, hs in self._cmd.items()}
+        traj = self._traj
+        start_s = traj.start_time_s if traj is not None and traj.sampled_already else None
+        self._state_parts = (time_s, reference, error, self._current, outputs,
+                             settings.speed_scaling, start_s)
         if self.on_state is not None:
             try:
+                sample = self.state_sample
+                assert sample is not None
                 self.on_state(sample)
             except Exception as exc:  # publishing is best effort, the loop goes on
                 self.logger.debug("controller_state hook failed: %s", exc)

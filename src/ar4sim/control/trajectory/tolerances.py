@@ -86,5 +86,13 @@ def goal_tolerances(
 
 def within(error: tuple[float, float, float], tolerance: StateTolerance) -> bool:
     """Return True when every checked component of (pos, vel, acc) `error` is inside its bound."""
-    bounds = (tolerance.position, tolerance.velocity, tolerance.acceleration)
-    return all(b <= 0.0 or abs(e) <= b for e, b in zip(error, bounds, strict=True))
+    # Written out: it runs per joint every control cycle. NaN is never inside a bound.
+    position, velocity, acceleration = error
+    bound = tolerance.position
+    if not (bound <= 0.0 or abs(position) <= bound):
+        return False
+    bound = tolerance.velocity
+    if not (bound <= 0.0 or abs(velocity) <= bound):
+        return False
+    bound = tolerance.acceleration
+    return bound <= 0.0 or abs(acceleration) <= bound
