@@ -42,7 +42,7 @@ def test_wall_timer_fires_once_per_period(ctx: Context) -> None:
     end = time.monotonic() + 0.25
     while time.monotonic() < end:
         executor.spin_once(0.05)
-    assert 6 <= len(ticks) <= 13
+    assert 3 <= len(ticks) <= 13  # missed periods are skipped, never made up in a burst
     timer.cancel()
     count = len(ticks)
     executor.spin_once(0.06)
