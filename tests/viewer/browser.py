@@ -26,6 +26,8 @@ FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
          # WebGL on the CPU; chromium asks for the opt-in now that the fallback is deprecated.
          "--enable-unsafe-swiftshader")
 NAMES = ("chromium", "chromium-browser")
+# Straight to the page: no proxy from the environment in between.
+_DIRECT = urllib.request.build_opener(urllib.request.ProxyHandler({}))
 
 
 def find_chromium() -> str | None:
@@ -67,7 +69,7 @@ class Browser:
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
         )
         port = self._devtools_port(timeout_s=30.0)
-        with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as reply:
+        with _DIRECT.open(f"http://127.0.0.1:{port}/json/list", timeout=10) as reply:
             targets = json.load(reply)
         page = next(t for t in targets if t.get("type") == "page")
         self.ws = connect(page["webSocketDebuggerUrl"], max_size=None, open_timeout=10)

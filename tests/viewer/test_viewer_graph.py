@@ -92,3 +92,14 @@ def test_gripper_buttons_and_goal_marker(running: tuple[ArmsRig, Viewer, Context
     assert (heard[0].pose.position.x, heard[0].pose.position.z) == pytest.approx((-0.4, 0.5))
     with pytest.raises(Exception, match="no arm of namespace '/middle'"):
         viewer.panel("/middle")
+
+
+def test_grid_and_frame_axes_toggle(running: tuple[ArmsRig, Viewer, Context]) -> None:
+    _, viewer, _ = running
+    drawing = viewer._robots["/left"].drawing
+    assert viewer.grid.visible and not viewer.world_axes.visible
+    assert not any(frame.show_axes for frame in drawing.links.values())
+    viewer.axes_box.value = True  # as a click in the page sets it
+    viewer.grid_box.value = False
+    assert viewer.world_axes.visible and not viewer.grid.visible
+    assert all(frame.show_axes for frame in drawing.links.values())
