@@ -230,10 +230,15 @@ class MujocoSystem(HardwareComponent):
         isnan = math.isnan
         nan = math.nan
         for joint in self._joints:
+            lower, upper = joint.lower, joint.upper
             handle = joint.position_command
             position = nan if handle is None else handle.get_value()
-            if not isnan(position):
-                position = min(max(position, joint.lower), joint.upper)
+            # min(max(·)) written as comparisons (the loop runs per joint per cycle); NaN
+            # compares false and passes through.
+            if position > upper:
+                position = upper
+            elif position < lower:
+                position = lower if lower <= upper else upper
             joint.position_target = position
             handle = joint.velocity_command
             velocity = nan if handle is None else handle.get_value()
@@ -248,9 +253,16 @@ class MujocoSystem(HardwareComponent):
                     ctrl[joint.actuator] = velocity
                 continue
             if joint.servo_lead_s > 0.0 and not isnan(velocity):
-                velocity = min(max(velocity, -joint.max_velocity), joint.max_velocity)
-                position = min(max(position + joint.servo_lead_s * velocity, joint.lower),
-                               joint.upper)
+                limit = joint.max_velocity
+                if velocity > limit:
+                    velocity = limit
+                elif velocity < -limit:
+                    velocity = -limit
+                position += joint.servo_lead_s * velocity
+                if position > upper:
+                    position = upper
+                elif position < lower:
+                    position = lower if lower <= upper else upper
             ctrl[joint.actuator] = position
         return ReturnType.OK
 

@@ -246,7 +246,7 @@ class JointTrajectoryController(ControllerInterface):
         # second and would otherwise look the same names up every cycle.
         self._settings_key: tuple[object, int] | None = None
         self._settings_cache: _LoopSettings | None = None
-        self._wraps_key: tuple[object, tuple[str, ...]] | None = None
+        self._wraps_key: tuple[object, object] | None = None
         self._wraps: list[bool] = []
         # The last cycle's parts of `state_sample`, which is built from them when first asked
         # for (a cycle nobody listens to builds no message), with the sample built from them.
@@ -526,12 +526,13 @@ class JointTrajectoryController(ControllerInterface):
         return point
 
     def _continuous(self) -> list[bool]:
-        key = (self.joint_limits, tuple(self._joints))
-        if self._wraps_key is None or self._wraps_key[0] is not key[0] or (
-                self._wraps_key[1] != key[1]):
+        key = self._wraps_key
+        # The limits and the joint list are replaced, never changed in place: identity says
+        # whether the flags still hold.
+        if key is None or key[0] is not self.joint_limits or key[1] is not self._joints:
             self._wraps = [bool(self.joint_limits.get(j) and self.joint_limits[j].is_continuous)
                            for j in self._joints]
-            self._wraps_key = key
+            self._wraps_key = (self.joint_limits, self._joints)
         return self._wraps
 
     def _settings(self) -> _LoopSettings:
