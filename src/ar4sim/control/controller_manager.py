@@ -425,10 +425,11 @@ class ControllerManager:
     def cycle(self, time_s: float, period_s: float) -> CycleStatus:
         """Run read → update → write once at `time_s`; `period_s` is the time since the last."""
         with self._lock:
-            for request in self._queued:
-                request.result = self._perform_switch(request.activate, request.deactivate)
-                request.done.set()
-            self._queued.clear()
+            if self._queued:
+                for request in self._queued:
+                    request.result = self._perform_switch(request.activate, request.deactivate)
+                    request.done.set()
+                self._queued.clear()
             rm = self.resource_manager
             failed_hw = rm.read(time_s, period_s)
             failed: list[str] = []

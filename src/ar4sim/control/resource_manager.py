@@ -274,8 +274,7 @@ class ResourceManager:
 
     def _run(self, what: str, time_s: float, period_s: float) -> list[str]:
         failed: list[str] = []
-        allowed = (LifecycleState.ACTIVE,) if what == "write" else (
-            LifecycleState.INACTIVE, LifecycleState.ACTIVE)
+        allowed = _WRITES_IN if what == "write" else _READS_IN
         for record in self._records.values():
             if record.state not in allowed:
                 continue
@@ -289,6 +288,11 @@ class ResourceManager:
                 record.state = LifecycleState.UNCONFIGURED
                 failed.append(record.info.name)
         return failed
+
+
+# The lifecycle states in which components are read, and written.
+_READS_IN = (LifecycleState.INACTIVE, LifecycleState.ACTIVE)
+_WRITES_IN = (LifecycleState.ACTIVE,)
 
 
 def _call_hook_init(component: HardwareComponent, info: HardwareInfo) -> tuple[bool, str]:

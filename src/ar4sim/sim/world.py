@@ -247,18 +247,21 @@ class World:
         """Return the names of the hooks of `stage`, in the order they run."""
         return [e.handle.name for e in self._hooks[stage]]
 
-    def _run_hooks(self, stage: HookStage, errors: list[str],
-                   entries: tuple[_HookEntry, ...] | None = None) -> None:
-        for entry in self._hooks[stage] if entries is None else entries:
+    def _run_hooks(self, stage: HookStage, errors: list[str]) -> None:
+        for entry in self._hooks[stage]:
             try:
                 entry.hook(self)
             except Exception as exc:  # noqa: BLE001 - a failing hook must not stop the world
-                # A hook that raised once would raise every step: it is taken out and reported.
-                self.remove_hook(entry.handle)
-                errors.append(
-                    f"{stage.value} hook '{entry.handle.name}' raised {type(exc).__name__}: "
-                    f"{exc}; it was removed"
-                )
+                self._hook_failed(entry, stage, exc, errors)
+
+    def _hook_failed(self, entry: _HookEntry, stage: HookStage, exc: Exception,
+                     errors: list[str]) -> None:
+        # A hook that raised once would raise every step: it is taken out and reported.
+        self.remove_hook(entry.handle)
+        errors.append(
+            f"{stage.value} hook '{entry.handle.name}' raised {type(exc).__name__}: "
+            f"{exc}; it was removed"
+        )
 
     # -- stepping ---------------------------------------------------------------------------
     def step(self, count: int = 1) -> StepStatus:
@@ -278,13 +281,20 @@ class World:
             for _ in range(max(0, count)):
                 if stop_on_pause and self._paused:
                     break  # a hook paused the world (run_to_sim_time): the batch ends here
-                if self._before_step:
-                    self._run_hooks(HookStage.BEFORE_STEP, errors, self._before_step)
+                # The stages' loops are written out here: they run twice per physics step.
+                for entry in self._before_step:
+                    try:
+                        entry.hook(self)
+                    except Exception as exc:  # noqa: BLE001 - a failing hook must not stop it
+                        self._hook_failed(entry, HookStage.BEFORE_STEP, exc, errors)
                 mj_step(model, data)
                 self._steps += 1
                 done += 1
-                if self._after_step:
-                    self._run_hooks(HookStage.AFTER_STEP, errors, self._after_step)
+                for entry in self._after_step:
+                    try:
+                        entry.hook(self)
+                    except Exception as exc:  # noqa: BLE001 - a failing hook must not stop it
+                        self._hook_failed(entry, HookStage.AFTER_STEP, exc, errors)
             if warning.number != bad_before:
                 errors.append(
                     f"physics diverged before t={self.time_s:.3f} s (bad accelerations); "

@@ -47,6 +47,7 @@ class ControllerInterface(ABC):
         self.raw_parameters: dict[str, object] = {}
         self.params = Parameters({})
         self.cm_update_rate = 0
+        self._rate_key: tuple[Parameters, int, int] | None = None
         self.joint_limits: dict[str, JointLimits] = {}
         self.robot_description = ""
         self.command_interfaces: list[LoanedCommandInterface] = []
@@ -62,8 +63,14 @@ class ControllerInterface(ABC):
     @property
     def update_rate(self) -> int:
         """Return this controller's rate in Hz (its own, or the manager's when 0)."""
+        # The manager asks every cycle; parameters are replaced, never changed in place.
+        key = self._rate_key
+        if key is not None and key[0] is self.params and key[1] == self.cm_update_rate:
+            return key[2]
         own = self.params.get("update_rate", 0)
-        return own if isinstance(own, int) and own > 0 else self.cm_update_rate
+        rate = own if isinstance(own, int) and own > 0 else self.cm_update_rate
+        self._rate_key = (self.params, self.cm_update_rate, rate)
+        return rate
 
     @property
     def update_period_s(self) -> float:
