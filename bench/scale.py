@@ -22,11 +22,12 @@ import time
 from pathlib import Path
 from typing import Any
 
-from startup import isolate_graph, stop, wait_until_ready
+from startup import NotReadyError, isolate_graph, stop, wait_until_ready
 
 COUNTS = [int(n) for n in os.environ.get("BENCH_ARMS", "2,8,32").split(",")]
 WINDOW_S = float(os.environ.get("BENCH_WINDOW_S", "5"))
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
+READY_TIMEOUT_S = float(os.environ.get("BENCH_READY_TIMEOUT_S", "120"))
 TRAJECTORY_S = 600.0  # longer than any window at any factor, so no arm stops while measured
 
 LAUNCH = '''
@@ -157,7 +158,7 @@ def rss_mb(pid: int) -> float:
     return total_kb / 1024.0
 
 
-def measure(node: Any, executor: Any, count: int, folder: Path) -> dict[str, float]:
+def measure(node: Any, executor: Any, count: int, folder: Path) -> dict[str, Any]:
     """Run the generated launch with `count` arms and return its numbers."""
     arms = arms_on_grid(count)
     path = folder / f"arms_{count}.launch.py"
@@ -170,7 +171,12 @@ def measure(node: Any, executor: Any, count: int, folder: Path) -> dict[str, flo
     )
     try:
         namespaces = [ns for ns, _, _ in arms]
-        ready = wait_until_ready(node, executor, proc, namespaces, timeout_s=60.0 + 5.0 * count)
+        try:
+            ready = wait_until_ready(node, executor, proc, namespaces, timeout_s=READY_TIMEOUT_S)
+        except NotReadyError as exc:
+            # Reported, not raised: the other counts still measure.
+            return {"arms": count, "rtf": None, "rss_mb": round(rss_mb(proc.pid), 1),
+                    "ready_s": None, "error": str(exc)}
         send_trajectories(node, namespaces)
         time.sleep(0.5)  # let every controller take its trajectory before the window opens
         first, t0 = one_message(node, executor, "rosgraph_msgs/msg/Clock", "/clock")

@@ -40,6 +40,15 @@ def isolate_graph() -> None:
     os.environ.pop("AR4SIM_RTF", None)
 
 
+class NotReadyError(RuntimeError):
+    """The launch was not ready in time: how many managers had all controllers active."""
+
+    def __init__(self, active: int, total: int, waited_s: float, exit_code: int | None) -> None:
+        super().__init__(f"not ready within {waited_s:.0f} s (launch exit {exit_code}): "
+                         f"{active} of {total} managers active")
+        self.active, self.total, self.waited_s = active, total, waited_s
+
+
 def wait_until_ready(
     node: Any, executor: Any, proc: subprocess.Popen[bytes], namespaces: Sequence[str],
     first_states_of: str | None = None, timeout_s: float = TIMEOUT_S,
@@ -64,10 +73,7 @@ def wait_until_ready(
     try:
         while not ((first_state or subscription is None) and len(active_at) == len(clients)):
             if time.perf_counter() > deadline or proc.poll() is not None:
-                raise SystemExit(
-                    f"not ready within {timeout_s} s (launch exit {proc.poll()}): "
-                    f"{len(active_at)} of {len(clients)} managers active"
-                )
+                raise NotReadyError(len(active_at), len(clients), timeout_s, proc.poll())
             for ns, client in clients.items():
                 if ns in active_at:
                     continue
