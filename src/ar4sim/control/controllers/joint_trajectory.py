@@ -38,9 +38,9 @@ from ar4sim.control.return_type import CallbackReturn, ReturnType
 from ar4sim.control.trajectory.point import JointTolerance, JointTrajectory, TrajectoryPoint
 from ar4sim.control.trajectory.tolerances import (
     SegmentTolerances,
+    any_outside,
     default_tolerances,
     goal_tolerances,
-    within,
 )
 from ar4sim.control.trajectory.trajectory import SPLINES, Trajectory
 from ar4sim.control.trajectory.validation import TrajectoryRules, validate_trajectory
@@ -518,12 +518,15 @@ class JointTrajectoryController(ControllerInterface):
 
     # loop -----------------------------------------------------------------------------------
     def _read_state(self) -> TrajectoryPoint:
-        point = TrajectoryPoint([s.get_value() for s in self._state.get(HW_IF_POSITION, [])])
-        if HW_IF_VELOCITY in self._state:
-            point.velocities = [s.get_value() for s in self._state[HW_IF_VELOCITY]]
-            if HW_IF_ACCELERATION in self._state:
-                point.accelerations = [s.get_value() for s in self._state[HW_IF_ACCELERATION]]
-        return point
+        state = self._state
+        positions = [s.get_value() for s in state.get(HW_IF_POSITION, ())]
+        velocities: list[float] = []
+        accelerations: list[float] = []
+        if HW_IF_VELOCITY in state:
+            velocities = [s.get_value() for s in state[HW_IF_VELOCITY]]
+            if HW_IF_ACCELERATION in state:
+                accelerations = [s.get_value() for s in state[HW_IF_ACCELERATION]]
+        return TrajectoryPoint(positions, velocities, accelerations, [], 0.0)
 
     def _continuous(self) -> list[bool]:
         key = self._wraps_key
@@ -653,17 +656,13 @@ class JointTrajectoryController(ControllerInterface):
         within_goal_time = True
         check_path = (not past_end or first_sample) and not holding
         check_goal = past_end and not holding
-        if check_path or check_goal:
-            state_tol, goal_tol = tol.state, tol.goal
-            ep, ev, ea = error.positions, error.velocities, error.accelerations
-            for k in range(len(self._joints)):
-                e = (ep[k], ev[k], ea[k])
-                if check_path and k < len(state_tol) and not within(e, state_tol[k]):
-                    path_violated = True
-                if check_goal and k < len(goal_tol) and not within(e, goal_tol[k]):
-                    outside_goal = True
-                    if tol.goal_time_s > 0.0 and time_past_end > tol.goal_time_s:
-                        within_goal_time = False
+        ep, ev, ea = error.positions, error.velocities, error.accelerations
+        if check_path:
+            path_violated = any_outside(ep, ev, ea, tol.state)
+        if check_goal:
+            outside_goal = any_outside(ep, ev, ea, tol.goal)
+            if outside_goal and tol.goal_time_s > 0.0 and time_past_end > tol.goal_time_s:
+                within_goal_time = False
         if not path_violated and within_goal_time:
             self._write(command, reference, error, period_s)
             self._last_command = command

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 from ar4sim.control.parameters import Parameters
@@ -84,15 +85,34 @@ def goal_tolerances(
     return SegmentTolerances(state, goal_list, goal_time)
 
 
+def any_outside(
+    positions: Sequence[float],
+    velocities: Sequence[float],
+    accelerations: Sequence[float],
+    tolerances: Sequence[StateTolerance],
+) -> bool:
+    """Return True when a joint's (pos, vel, acc) error is outside a checked bound of its own.
+
+    Joint k's errors are element k of each sequence and its bounds `tolerances[k]`; joints past
+    the shortest sequence are not checked. NaN is never inside a bound.
+    """
+    # Written out: it runs for every joint every control cycle.
+    for tolerance, position, velocity, acceleration in zip(
+        tolerances, positions, velocities, accelerations, strict=False
+    ):
+        bound = tolerance.position
+        if not (bound <= 0.0 or abs(position) <= bound):
+            return True
+        bound = tolerance.velocity
+        if not (bound <= 0.0 or abs(velocity) <= bound):
+            return True
+        bound = tolerance.acceleration
+        if not (bound <= 0.0 or abs(acceleration) <= bound):
+            return True
+    return False
+
+
 def within(error: tuple[float, float, float], tolerance: StateTolerance) -> bool:
     """Return True when every checked component of (pos, vel, acc) `error` is inside its bound."""
-    # Written out: it runs per joint every control cycle. NaN is never inside a bound.
     position, velocity, acceleration = error
-    bound = tolerance.position
-    if not (bound <= 0.0 or abs(position) <= bound):
-        return False
-    bound = tolerance.velocity
-    if not (bound <= 0.0 or abs(velocity) <= bound):
-        return False
-    bound = tolerance.acceleration
-    return bound <= 0.0 or abs(acceleration) <= bound
+    return not any_outside((position,), (velocity,), (acceleration,), (tolerance,))
