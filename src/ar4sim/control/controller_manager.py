@@ -434,7 +434,7 @@ class ControllerManager:
             failed_hw = rm.read(time_s, period_s)
             failed: list[str] = []
             for record in self._controllers.values():
-                if record.state is not LifecycleState.ACTIVE:
+                if record.controller.state is not LifecycleState.ACTIVE:
                     continue
                 ctrl_period = self._due(record, time_s, period_s)
                 if ctrl_period is None:
@@ -453,7 +453,9 @@ class ControllerManager:
                 failed += self._stop_users_of(failed_hw, time_s)
             self.cycles += 1
             self._last_cycle_s = time_s
-            return CycleStatus(time_s, tuple(failed), tuple(failed_hw))
+            if failed or failed_hw:
+                return CycleStatus(time_s, tuple(failed), tuple(failed_hw))
+            return CycleStatus(time_s)
 
     def _due(self, record: ControllerRecord, time_s: float, period_s: float) -> float | None:
         rate = record.controller.update_rate

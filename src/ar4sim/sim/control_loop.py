@@ -28,7 +28,11 @@ class ControlLoop:
             )
         self.name = name
         self.update_rate_hz = float(update_rate_hz)
-        self._rate = Fraction(update_rate_hz).limit_denominator(1_000_000)
+        rate = Fraction(update_rate_hz).limit_denominator(1_000_000)
+        # Boundary i lies at i · _ns_per_count // _count_per_period ns: plain ints, because a
+        # Fraction's numerator and denominator are Python properties, read every cycle.
+        self._ns_per_count = NS_PER_S * rate.denominator
+        self._count_per_period = rate.numerator
         self._cycle = cycle
         self._count = 0
         self._next_index = 0
@@ -44,7 +48,7 @@ class ControlLoop:
 
     def _boundary_ns(self, index: int) -> int:
         """Return the time of period boundary `index`, counted from the first cycle."""
-        return self._start_ns + (index * NS_PER_S * self._rate.denominator) // self._rate.numerator
+        return self._start_ns + (index * self._ns_per_count) // self._count_per_period
 
     def __call__(self, world: World) -> None:
         """Run one cycle if a period boundary has been reached (the world's BEFORE_STEP hook)."""
