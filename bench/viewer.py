@@ -4,9 +4,10 @@ Two AR4 arms (the real xacro output on real robot_state_publishers, joints swept
 100 Hz, publish_frequency 100) on a graph of their own (free loopback port, random ROS domain);
 the viewer runs as its own process (`ar4sim run rviz2 rviz2`, 60 updates/s); headless chromium
 loads the page, and the WebSocket frames its page receives are counted over the DevTools
-protocol for WINDOW_S seconds, while the viewer process's CPU time is read from /proc. Prints
-one JSON line: browser_updates_per_s (goal >= 30), viewer_cpu_percent (of one core),
-ws_kib_per_s. Needs chromium (apt-get install chromium).
+protocol for WINDOW_S seconds, while the viewer process's CPU time is read from /proc. Also the
+offscreen renderer's frames per second on the two-arm world (what snapshot and record-video
+use). Prints one JSON line: browser_updates_per_s (goal >= 30), viewer_cpu_percent (of one
+core), ws_kib_per_s, offscreen_fps_640x480, offscreen_fps_1280x720. Needs chromium.
 """
 
 from __future__ import annotations
@@ -36,6 +37,30 @@ def _free_port() -> int:
 def _cpu_s(pid: int) -> float:
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _offscreen_fps() -> dict[str, float]:
+    from ar4sim.packages.index import get_package_share_directory
+    from ar4sim.sim.pose import Pose
+    from ar4sim.sim.render import OffscreenRenderer
+    from ar4sim.sim.world import World
+    from viewer.arms_rig import ar4_urdf
+
+    world = World.from_file(
+        get_package_share_directory("annin_ar4_gazebo") / "worlds" / "empty.world", environ={}
+    )
+    for name, x in (("/left_arm", -0.5), ("/right_arm", 0.5)):
+        world.spawn_urdf(name, ar4_urdf(name[:-4]), Pose((x, 0.0, 0.0)))
+    out = {}
+    for width, height in ((640, 480), (1280, 720)):
+        with OffscreenRenderer(world.model, width, height) as renderer:
+            renderer.render(world.data)
+            frames, start = 20, time.perf_counter()
+            for _ in range(frames):
+                renderer.render(world.data)
+            out[f"offscreen_fps_{width}x{height}"] = round(
+                frames / (time.perf_counter() - start), 1)
+    return out
 
 
 def main() -> None:
@@ -107,7 +132,9 @@ def main() -> None:
             # DevTools gives binary frames in base64: 4 characters per 3 bytes.
             "ws_kib_per_s": round(sum(size for _, size in frames) * 0.75 / 1024 / elapsed, 1),
             "viewer_rate_hz": 60,
+            **_offscreen_fps(),
             "cores": os.cpu_count(),
+            "load_1min": round(os.getloadavg()[0], 1),
         }))
     finally:
         if browser is not None:

@@ -1,7 +1,9 @@
 """`ar4sim record-video`: an MP4 of the running world, rendered here from its scene service.
 
 Every 1/fps wall seconds the world's joint state is fetched and drawn; the file plays at the
-pace the world ran. Rendering on the CPU keeps up with about 30 frames a second at 640x480.
+pace the world ran. Where drawing is slower than the frame rate (Mesa on the CPU draws about
+10 frames a second of the two arms at 640x480: bench/viewer.py), a late frame shows the newest
+state, so the video keeps its length and shows fewer distinct states.
 """
 
 from __future__ import annotations
