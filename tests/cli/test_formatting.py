@@ -145,3 +145,9 @@ def test_echo_summaries_and_flow_style(types) -> None:  # type: ignore[no-untype
     flow = _graph.message_to_yaml(msg, 128, flow_style=True)
     assert flow.startswith("{header: {stamp: {sec: 3, nanosec: 4}, frame_id: base}, name: [j]")
     assert _graph.message_to_yaml(np.arange(3.0), 2) == "- 0.0\n- 1.0\n- '...'\n"
+
+
+def test_csv_flattens_fields_in_order(types) -> None:  # type: ignore[no-untyped-def]
+    msg = _joint_state(types, 3)
+    assert _graph.message_to_csv(msg) == "3,4,base,j,0.0,1.0,2.0,,"
+    assert _graph.message_to_csv(msg, 2) == "3,4,ba...,j,0.0,1.0,...,,"

@@ -46,6 +46,15 @@ def test_echo_with_type_and_field(cli: Cli, talker: Background) -> None:
     assert out.stdout == "hi\n---\n"
 
 
+def test_echo_filter(cli: Cli, talker: Background, capsys: pytest.CaptureFixture[str]) -> None:
+    out = cli.run("topic", "echo", "/chatter", "--filter", "m.data == 'hi'", "--once", "--csv")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout == "hi\n"
+    # A malformed expression is refused before the graph is joined.
+    assert main(["topic", "echo", "/chatter", "--filter", "m.data ==", "--once"]) == 2
+    assert "--filter 'm.data ==' is not a Python expression" in capsys.readouterr().err
+
+
 def test_echo_of_an_unknown_field_lists_the_fields(cli: Cli, talker: Background) -> None:
     out = cli.run("topic", "echo", "/chatter", "--field", "nope", "--once", "--timeout", "10")
     assert out.returncode == 2

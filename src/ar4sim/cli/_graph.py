@@ -436,6 +436,25 @@ def message_to_yaml(
     return dump_yaml(to_plain(value, truncate_length))
 
 
+def message_to_csv(value: Any, truncate_length: int | None = None) -> str:
+    """Return a message (or a value) as the comma-separated line `ros2 topic echo --csv` prints.
+
+    Every field, nested ones flattened in order; arrays give one value per element, cut
+    after `truncate_length` elements with '...'.
+    """
+    import numpy as np
+
+    if _is_message(value):
+        return ",".join(message_to_csv(item, truncate_length) for _, item in message_fields(value))
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, list | tuple):
+        cut = truncate_length is not None and len(value) > truncate_length
+        items = [message_to_csv(item, truncate_length) for item in value[:truncate_length]]
+        return ",".join([*items, "..."] if cut else items)
+    return str(to_plain(value, truncate_length))
+
+
 def message_repr(value: Any) -> str:
     """Return `value` written as rclpy writes a message: `std_msgs.msg.String(data='hi')`."""
     import numpy as np

@@ -97,6 +97,17 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--no-arr", action="store_true", help="print arrays as a summary")
     p.add_argument("--no-str", action="store_true", help="print strings as a summary")
     p.add_argument("--flow-style", action="store_true", help="print collections as {a: 1}")
+    p.add_argument(
+        "--csv",
+        action="store_true",
+        help="print one line of comma-separated values per message",
+    )
+    p.add_argument(
+        "--filter",
+        dest="filter_expr",
+        metavar="EXPR",
+        help="print only messages for which this Python expression of m (the message) is true",
+    )
     _graph.add_timeout_argument(p, "a message (with messages flowing: how long to echo)")
     p.set_defaults(func=command(_echo, interrupted=EXIT_OK))
 
@@ -375,6 +386,21 @@ def _echo(args: argparse.Namespace) -> int:
                 f"invalid field '{args.field}': expected names such as 'pose.position'"
             )
     truncate = None if args.full_length else args.truncate_length
+    keep = _filter(args.filter_expr) if args.filter_expr else None
+    render: Callable[[Any], str]
+    if args.csv:
+        render = functools.partial(_render_csv, truncate_length=truncate)
+    else:
+        render = functools.partial(
+            _render_yaml,
+            to_yaml=functools.partial(
+                _graph.message_to_yaml,
+                truncate_length=truncate,
+                no_arr=args.no_arr,
+                no_str=args.no_str,
+                flow_style=args.flow_style,
+            ),
+        )
     started = time.monotonic()
     with _graph.open_context() as ctx:
         from ar4sim.graph import SingleThreadedExecutor
@@ -382,18 +408,7 @@ def _echo(args: argparse.Namespace) -> int:
         type_name = _topic_type(ctx, name, args.message_type, args.timeout)
         qos = _qos_from_args(args, ctx.graph.publishers(name))
         node = _graph.cli_node(ctx, "echo")
-        printer = _EchoPrinter(
-            path,
-            args.field,
-            functools.partial(
-                _graph.message_to_yaml,
-                truncate_length=truncate,
-                no_arr=args.no_arr,
-                no_str=args.no_str,
-                flow_style=args.flow_style,
-            ),
-            args.once,
-        )
+        printer = _EchoPrinter(path, args.field, render, keep, args.once)
         node.create_subscription(type_name, name, printer.on_message, qos)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
@@ -416,36 +431,63 @@ def _echo(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _filter(expr: str) -> Callable[[Any], bool]:
+    """Return the test of `--filter EXPR`: the expression, with `m` the message (as ros2 does)."""
+    import builtins
+
+    try:
+        code = compile(expr, "--filter", "eval")
+    except SyntaxError as exc:
+        raise UsageError(f"--filter '{expr}' is not a Python expression: {exc.msg}") from None
+
+    def keep(message: Any) -> bool:
+        return bool(eval(code, {"__builtins__": builtins}, {"m": message}))
+
+    return keep
+
+
+def _render_yaml(value: Any, to_yaml: Callable[[Any], str]) -> str:
+    import numpy as np
+
+    if hasattr(value, "__msgtype__") or isinstance(value, list | tuple | np.ndarray):
+        return to_yaml(value) + "---\n"
+    # ros2 prints a single value as Python prints it, not as YAML.
+    return f"{_graph.to_plain(value)}\n---\n"
+
+
+def _render_csv(value: Any, truncate_length: int | None) -> str:
+    return _graph.message_to_csv(value, truncate_length) + "\n"
+
+
 @dataclass
 class _EchoPrinter:
-    """Print each message (or one field of it) as YAML followed by '---'."""
+    """Print each message (or one field of it) that passes the filter, as `render` writes it."""
 
     path: list[str] | None
     spec: str | None
-    to_yaml: Callable[[Any], str]
+    render: Callable[[Any], str]
+    keep: Callable[[Any], bool] | None = None
     once: bool = False
     count: int = 0
     error: UsageError | None = None
 
     def on_message(self, msg: Any) -> None:
-        """Print `msg`; a bad --field is kept for the main loop to report."""
-        import numpy as np
-
+        """Print `msg`; a bad --field or --filter is kept for the main loop to report."""
         if self.error is not None or (self.once and self.count):
             return
         value = msg
-        if self.path is not None:
-            try:
+        try:
+            if self.path is not None:
                 value = _graph.select_field(msg, self.path, self.spec or "")
-            except UsageError as exc:
-                self.error = exc
+            if self.keep is not None and not self.keep(value):
                 return
-        if hasattr(value, "__msgtype__") or isinstance(value, list | tuple | np.ndarray):
-            text = self.to_yaml(value)
-        else:
-            # ros2 prints a single value as Python prints it, not as YAML.
-            text = f"{_graph.to_plain(value)}\n"
-        sys.stdout.write(text + "---\n")
+        except UsageError as exc:
+            self.error = exc
+            return
+        except Exception as exc:  # the user's --filter expression failed on this message
+            self.error = UsageError(f"--filter failed on a message: {type(exc).__name__}: {exc}")
+            return
+        sys.stdout.write(self.render(value))
         sys.stdout.flush()
         self.count += 1
 
