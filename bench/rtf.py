@@ -117,20 +117,25 @@ def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
     period = round(2.0 / world.step_size_s)  # each trajectory lasts 2 s, then the next one goes
     stop = threading.Event()
     flip = [1.0]
+    end_ns, period_ns = steps * world.step_ns, period * world.step_ns
 
-    def drive(w: World) -> None:
-        if (w.time_ns // w.step_ns) % period == 0:
-            for i, robot in enumerate(robots):
-                send_trajectory(robot, flip[0] if i == 0 else -flip[0], w.time_s)
-            flip[0] = -flip[0]
+    def send_all(now_s: float) -> None:
+        for i, robot in enumerate(robots):
+            send_trajectory(robot, flip[0] if i == 0 else -flip[0], now_s)
+        flip[0] = -flip[0]
 
-    def finish(w: World) -> None:
-        if w.time_ns >= steps * w.step_ns:
+    def harness(w: World) -> None:
+        # One hook for the bench's own work, so that its cost to the full run stays small:
+        # end the run once it is long enough, else start the next trajectories on time.
+        now_ns = w.time_ns
+        if now_ns >= end_ns:
             stop.set()
             w.pause()  # the batch in flight ends here
+        elif now_ns % period_ns == 0:
+            send_all(w.time_s)
 
-    world.add_hook(HookStage.BEFORE_STEP, drive, "bench trajectories")
-    world.add_hook(HookStage.AFTER_STEP, finish, "bench end")
+    send_all(world.time_s)
+    world.add_hook(HookStage.AFTER_STEP, harness, "bench trajectories and end")
     model = world.model
     # Raw stepping runs before and after, half each, so a change of machine load hits both.
     raw_wall = raw_steps(model, steps // 2)
