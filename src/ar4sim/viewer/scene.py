@@ -21,6 +21,12 @@ AXES_RADIUS_M = 0.003
 _POSE_EPS = 1e-6
 
 
+def same_pose(a: Matrix, b: Matrix) -> bool:
+    """Return whether two 4×4 poses differ by no more than the resend threshold."""
+    # np.allclose costs ten times this, and the loop runs it for every link each tick.
+    return float(np.max(np.abs(a - b))) <= _POSE_EPS
+
+
 def pose_of(T: Matrix) -> tuple[tuple[float, float, float, float], tuple[float, float, float]]:
     """Return (wxyz, xyz) of a 4×4 pose, as viser takes them."""
     q = quat_from_matrix(T[:3, :3])
@@ -79,8 +85,7 @@ class RobotDrawing:
 
     def set_root_pose(self, T_world_root: Matrix) -> bool:
         """Place the robot's root link in the world; return whether anything was sent."""
-        if self._root_sent is not None and np.allclose(self._root_sent, T_world_root,
-                                                       atol=_POSE_EPS):
+        if self._root_sent is not None and same_pose(self._root_sent, T_world_root):
             return False
         wxyz, position = pose_of(T_world_root)
         self.root.wxyz, self.root.position = wxyz, position
@@ -100,7 +105,7 @@ class RobotDrawing:
                     changed += 1
                 continue
             last = self._sent.get(link)
-            if last is not None and np.allclose(last, T_root_link, atol=_POSE_EPS):
+            if last is not None and same_pose(last, T_root_link):
                 continue
             wxyz, position = pose_of(T_root_link)
             frame.wxyz, frame.position = wxyz, position
