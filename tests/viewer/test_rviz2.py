@@ -27,6 +27,7 @@ def test_options_and_their_errors() -> None:
     assert (args.host, args.port, args.display_config) == ("127.0.0.1", 9000, "x.rviz")
     with pytest.raises(Rviz2ArgsError, match="--port: invalid int value"):
         parse_args(["--port", "many"])
+    assert parse_args(["-f", "world", "--fullscreen"]).ignored == ["-f", "world", "--fullscreen"]
     with pytest.raises(ViewerError, match="not in 1..65535"):
         ViewerOptions(port=0)
     with pytest.raises(ViewerError, match="updates per second"):

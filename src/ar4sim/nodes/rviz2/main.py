@@ -1,10 +1,10 @@
 """`rviz2`: serve the web viewer of the graph and print its address.
 
-Arguments (before `--ros-args`): `-d/--display-config FILE` is accepted for RViz launch files
-and not read (the page shows every robot of the graph without one); `--host ADDRESS` (default
-127.0.0.1; `0.0.0.0` opens the page to other machines), `--port N` (default 8080, or the next
-free one), `--rate HZ` (updates per second, default 60), `--demo-motion` (a short scripted wave
-of every arm once its trajectory controller is active, so that a new user sees them move).
+Arguments (before `--ros-args`): `--host ADDRESS` (default 127.0.0.1; `0.0.0.0` opens the page
+to other machines), `--port N` (default 8080, or the next free one), `--rate HZ` (updates per
+second, default 60), `--demo-motion` (a short scripted wave of every arm once its trajectory
+controller is active, so that a new user sees them move). RViz's `-d/--display-config FILE` and
+its other display flags are accepted and not read: the page shows every robot of the graph.
 """
 
 from __future__ import annotations
@@ -40,7 +40,11 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--port", type=int, default=int(os.environ.get(PORT_ENV, "8080")))
     parser.add_argument("--rate", type=float, default=60.0)
     parser.add_argument("--demo-motion", action="store_true")
-    return parser.parse_args(own)
+    # RViz's own display flags (-f FRAME, --fullscreen, -s SPLASH …) mean nothing to a web
+    # page: kept aside, so that launch files written for RViz run unmodified.
+    args, ignored = parser.parse_known_args(own)
+    args.ignored = ignored
+    return args
 
 
 def main(run: RunContext) -> int:
@@ -60,6 +64,9 @@ def main(run: RunContext) -> int:
     if args.display_config:
         viewer.logger.info(f"display config '{args.display_config}' is not read: the page shows "
                            "every robot of the graph")
+    if args.ignored:
+        viewer.logger.info("RViz options without meaning for the web page, ignored: "
+                           + " ".join(args.ignored))
     print(f"rviz2: the viewer is at {viewer.url}", flush=True)
     ready = getattr(run, "ready", None)
     if ready is not None:
