@@ -93,7 +93,8 @@ class LoanedStateInterface:
 
     def get_value(self) -> float:
         """Return the measured value."""
-        return self._handle.get_value()
+        # The handle's slot directly: controllers read every interface every cycle.
+        return self._handle._value
 
 
 class LoanedCommandInterface:
@@ -121,11 +122,11 @@ class LoanedCommandInterface:
 
     def get_value(self) -> float:
         """Return the last commanded value."""
-        return self._handle.get_value()
+        return self._handle._value
 
     def set_value(self, value: float) -> None:
         """Command `value`."""
-        self._handle.set_value(value)
+        self._handle._value = float(value)
 
 
 class InterfaceConfigurationType(Enum):
