@@ -61,9 +61,11 @@ class ControlLoop:
         self._last_ns = now_ns
         self._count += 1
         # A world stepped in one big jump runs one cycle, not a burst to catch up.
-        while self._boundary_ns(self._next_index) <= now_ns:
+        boundary_ns = self._boundary_ns(self._next_index)
+        while boundary_ns <= now_ns:
             self._next_index += 1
-        self._next_ns = self._boundary_ns(self._next_index)
+            boundary_ns = self._boundary_ns(self._next_index)
+        self._next_ns = boundary_ns
         self.last_result = self._cycle(now_ns / NS_PER_S, period_ns / NS_PER_S)
 
     def reset(self, world: World | None = None) -> None:

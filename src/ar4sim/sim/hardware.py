@@ -23,6 +23,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from ar4sim.control.hardware.component import HardwareComponent
 from ar4sim.control.hardware.component_parser import JointLimits
 from ar4sim.control.hardware.info import HardwareInfo
@@ -105,6 +107,7 @@ class MujocoSystem(HardwareComponent):
         self._tau = position_time_constant_s
         self._joints: list[_Joint] = []
         self._generation = -1
+        self._qpos = self._qvel = self._ctrl = np.zeros(0)
         self._hook: HookHandle | None = None
         self.last_error = ""
 
@@ -211,7 +214,7 @@ class MujocoSystem(HardwareComponent):
             return ReturnType.ERROR
         data = self._world.data
         # Whole arrays as floats at once: cheaper than a numpy scalar per value.
-        qpos, qvel = data.qpos.tolist(), data.qvel.tolist()
+        qpos, qvel = self._qpos.tolist(), self._qvel.tolist()
         for joint in self._joints:
             if joint.position_state is not None:
                 joint.position_state.set_value(qpos[joint.qpos])
@@ -226,7 +229,7 @@ class MujocoSystem(HardwareComponent):
         """Take the commands: servo set-points now, per-step drives from the next step on."""
         if self._generation != self._world.generation and not self._resolve():
             return ReturnType.ERROR
-        ctrl = self._world.data.ctrl
+        ctrl = self._ctrl
         isnan = math.isnan
         nan = math.nan
         for joint in self._joints:
@@ -332,6 +335,10 @@ class MujocoSystem(HardwareComponent):
             joint.constrained = joint.mimic_of >= 0 and (
                 mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, full + "/mimic") >= 0
             )
+        # Views into the state's arrays, valid until the world replaces its state (which
+        # bumps the generation): MjData builds a new view on every attribute access.
+        data = world.data
+        self._qpos, self._qvel, self._ctrl = data.qpos, data.qvel, data.ctrl
         self._generation = world.generation
         return True
 
