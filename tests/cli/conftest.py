@@ -98,6 +98,25 @@ class Cli:
             stdin=subprocess.DEVNULL,
         )
 
+    def run_many(self, *commands: list[str]) -> list[subprocess.CompletedProcess[str]]:
+        """Run several `ar4sim` commands at once (they mostly wait on the graph); return each."""
+        procs = [
+            subprocess.Popen(
+                [sys.executable, "-m", "ar4sim", *argv],
+                env=self.env,
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                text=True,
+            )
+            for argv in commands
+        ]
+        results = []
+        for argv, proc in zip(commands, procs, strict=True):
+            out, err = proc.communicate(timeout=60)
+            results.append(subprocess.CompletedProcess(argv, proc.returncode, out, err))
+        return results
+
     def start(self, argv: list[str]) -> Background:
         proc = subprocess.Popen(
             argv,

@@ -38,14 +38,20 @@ def test_service_call_across_processes(cli: Cli, peer: Background) -> None:
     ]
 
 
-def test_service_list_and_type(cli: Cli, peer: Background) -> None:
-    listed = cli.run("service", "list", "-t").stdout.splitlines()
-    assert "/add_two_ints [example_interfaces/srv/AddTwoInts]" in listed
-    # The peer's parameter services, as every node has them.
-    assert "/demo/cli_peer/get_parameters [rcl_interfaces/srv/GetParameters]" in listed
-    assert (
-        cli.run("service", "type", "/add_two_ints").stdout == "example_interfaces/srv/AddTwoInts\n"
+def test_service_list_find_and_type(cli: Cli, peer: Background) -> None:
+    listed, found, typed = cli.run_many(
+        ["service", "list", "-t"],
+        ["service", "find", "example_interfaces/srv/AddTwoInts"],
+        ["service", "type", "/add_two_ints"],
     )
+    assert "/add_two_ints [example_interfaces/srv/AddTwoInts]" in listed.stdout.splitlines()
+    # The peer's parameter services, as every node has them.
+    assert (
+        "/demo/cli_peer/get_parameters [rcl_interfaces/srv/GetParameters]"
+        in listed.stdout.splitlines()
+    )
+    assert found.stdout == "/add_two_ints\n"
+    assert typed.stdout == "example_interfaces/srv/AddTwoInts\n"
 
 
 def test_service_call_without_a_server_times_out(cli: Cli) -> None:
@@ -76,14 +82,21 @@ def test_service_call_at_a_rate_until_ctrl_c(cli: Cli, peer: Background) -> None
 
 
 def test_a_server_of_another_type_is_named(cli: Cli, peer: Background) -> None:
-    call = cli.run("service", "call", "/add_two_ints", "std_srvs/srv/Trigger", "--timeout", "5")
+    call, goal = cli.run_many(
+        ["service", "call", "/add_two_ints", "std_srvs/srv/Trigger", "--timeout", "5"],
+        [
+            "action",
+            "send_goal",
+            "/fibonacci",
+            "control_msgs/action/GripperCommand",
+            "--timeout",
+            "5",
+        ],
+    )
     assert call.returncode == 2
     assert call.stderr == (
         "error: service /add_two_ints is served as example_interfaces/srv/AddTwoInts, not"
         " std_srvs/srv/Trigger (`ar4sim service type /add_two_ints` prints it)\n"
-    )
-    goal = cli.run(
-        "action", "send_goal", "/fibonacci", "control_msgs/action/GripperCommand", "--timeout", "5"
     )
     assert goal.returncode == 2
     assert "action /fibonacci is served as example_interfaces/action/Fibonacci" in goal.stderr
@@ -181,19 +194,21 @@ def test_send_goal_without_a_server_times_out(cli: Cli) -> None:
 
 
 def test_action_list_type_and_info(cli: Cli, peer: Background) -> None:
-    assert cli.run("action", "type", "/fibonacci").stdout == "example_interfaces/action/Fibonacci\n"
-    assert (
-        "/fibonacci [example_interfaces/action/Fibonacci]"
-        in cli.run("action", "list", "-t").stdout.splitlines()
+    typed, listed, info = cli.run_many(
+        ["action", "type", "/fibonacci"],
+        ["action", "list", "-t"],
+        ["action", "info", "/fibonacci"],
     )
-    info = cli.run("action", "info", "/fibonacci").stdout.splitlines()
-    assert info[0] == "Action: /fibonacci"
-    assert "Action servers: 1" in info and "    /demo/cli_peer" in info
+    assert typed.stdout == "example_interfaces/action/Fibonacci\n"
+    assert "/fibonacci [example_interfaces/action/Fibonacci]" in listed.stdout.splitlines()
+    lines = info.stdout.splitlines()
+    assert lines[0] == "Action: /fibonacci"
+    assert "Action servers: 1" in lines and "    /demo/cli_peer" in lines
 
 
 def test_node_list_and_info(cli: Cli, peer: Background) -> None:
-    assert "/demo/cli_peer" in cli.run("node", "list").stdout.splitlines()
-    info = cli.run("node", "info", "/demo/cli_peer")
+    listed, info = cli.run_many(["node", "list"], ["node", "info", "/demo/cli_peer"])
+    assert "/demo/cli_peer" in listed.stdout.splitlines()
     assert info.returncode == 0, info.stderr
     lines = info.stdout.splitlines()
     assert lines[0] == "/demo/cli_peer"

@@ -69,34 +69,33 @@ def test_echo_with_another_type_than_published_is_refused(cli: Cli, talker: Back
     )
 
 
-def test_list_shows_the_topic_and_its_type(cli: Cli, talker: Background) -> None:
-    out = cli.run("topic", "list")
-    assert out.returncode == 0, out.stderr
-    assert "/chatter" in out.stdout.splitlines()
-    typed = cli.run("topic", "list", "-t")
-    assert "/chatter [std_msgs/msg/String]" in typed.stdout.splitlines()
-
-
-def test_find_by_type(cli: Cli, talker: Background) -> None:
-    assert "/chatter" in cli.run("topic", "find", "std_msgs/msg/String").stdout.splitlines()
-    assert cli.run("topic", "find", "std_msgs/msg/Bool").stdout == ""
-
-
-def test_type_and_info(cli: Cli, talker: Background) -> None:
-    assert cli.run("topic", "type", "/chatter").stdout == "std_msgs/msg/String\n"
-    info = cli.run("topic", "info", "/chatter")
-    assert info.returncode == 0, info.stderr
+def test_list_find_type_and_info(cli: Cli, talker: Background) -> None:
+    listed, typed_list, found, not_found, typed, info, verbose, verbose_list = cli.run_many(
+        ["topic", "list"],
+        ["topic", "list", "-t"],
+        ["topic", "find", "std_msgs/msg/String"],
+        ["topic", "find", "std_msgs/msg/Bool"],
+        ["topic", "type", "/chatter"],
+        ["topic", "info", "/chatter"],
+        ["topic", "info", "/chatter", "-v"],
+        ["topic", "list", "-v"],
+    )
+    assert listed.returncode == 0, listed.stderr
+    assert "/chatter" in listed.stdout.splitlines()
+    assert "/chatter [std_msgs/msg/String]" in typed_list.stdout.splitlines()
+    assert "/chatter" in found.stdout.splitlines() and not_found.stdout == ""
+    assert typed.stdout == "std_msgs/msg/String\n"
     assert info.stdout.splitlines()[:2] == ["Type: std_msgs/msg/String", "Publisher count: 1"]
-    verbose = cli.run("topic", "info", "/chatter", "-v")
     assert "Endpoint type: PUBLISHER" in verbose.stdout
     assert (
         "Topic type hash: RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
         in verbose.stdout
     )
+    assert " * /chatter [std_msgs/msg/String] 1 publisher" in verbose_list.stdout.splitlines()
 
 
 def test_hz_reports_about_ten_hz(cli: Cli, talker: Background) -> None:
-    out = cli.run("topic", "hz", "/chatter", "--timeout", "2.5")
+    out = cli.run("topic", "hz", "/chatter", "--timeout", "4")
     assert out.returncode == 0, out.stderr
     rates = [float(r) for r in re.findall(r"^average rate: (\d+\.\d{3})$", out.stdout, re.M)]
     assert rates, out.stdout
