@@ -7,7 +7,6 @@ lifecycle, lends interfaces to controllers (a command interface to at most one),
 
 from __future__ import annotations
 
-import math
 import threading
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -268,7 +267,7 @@ class ResourceManager:
         """Clamp position commands into their limits, then run `write` on active components."""
         for handle, lo, hi in self._limits:
             value = handle.get_value()
-            if not math.isnan(value) and (value < lo or value > hi):
+            if value < lo or value > hi:  # never true for NaN, which stays
                 handle.set_value(min(max(value, lo), hi))
         return self._run("write", time_s, period_s)
 

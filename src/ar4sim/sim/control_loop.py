@@ -53,10 +53,10 @@ class ControlLoop:
     def __call__(self, world: World) -> None:
         """Run one cycle if a period boundary has been reached (the world's BEFORE_STEP hook)."""
         now_ns = world.time_ns
+        if now_ns < self._next_ns:  # most steps (0 before the first cycle and after a reset)
+            return
         if self._last_ns is None:
             self._start_ns = now_ns
-        elif now_ns < self._next_ns:
-            return
         period_ns = 0 if self._last_ns is None else now_ns - self._last_ns
         self._last_ns = now_ns
         self._count += 1
