@@ -246,7 +246,7 @@ def wait_until(
         time.sleep(poll_s)
 
 
-def settle(spin_time_s: float, ready: Callable[[], bool] | None = None) -> None:
+def settle(spin_time_s: float, ready: Callable[[], bool | None] | None = None) -> None:
     """Give discovery `spin_time_s` to fill the graph, returning early once `ready()` holds."""
     deadline = time.monotonic() + spin_time_s
     while time.monotonic() < deadline:

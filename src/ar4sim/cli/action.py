@@ -142,19 +142,18 @@ def _send_goal(args: argparse.Namespace) -> int:
         handle: ClientGoalHandle | None = None
         try:
             print_line("Waiting for an action server to become available...")
-            started = time.monotonic()
-            client.wait_for_server(timeout_s=min(_graph.DEFAULT_SPIN_TIME_S, args.timeout or 1e9))
-            others = sorted(set(ctx.graph.actions().get(name, [])) - {type_name})
-            if others:
-                raise UsageError(
-                    f"action {name} is served as {', '.join(others)}, not {type_name}"
-                    f" (`ar4sim action type {name}` prints it)"
-                )
-            left = None if args.timeout is None else args.timeout - (time.monotonic() - started)
-            if not client.wait_for_server(timeout_s=None if left is None else max(0.0, left)):
-                raise WaitTimeoutError(
-                    f"no action server for {name} appeared within {float(args.timeout or 0.0)} s"
-                )
+
+            def ready() -> bool | None:
+                # A server of another type would never answer: say so instead of waiting.
+                others = sorted(set(ctx.graph.actions().get(name, [])) - {type_name})
+                if others:
+                    raise UsageError(
+                        f"action {name} is served as {', '.join(others)}, not {type_name}"
+                        f" (`ar4sim action type {name}` prints it)"
+                    )
+                return True if client.server_is_ready() else None
+
+            _graph.wait_until(ready, args.timeout, f"action server for {name}")
             print_line("Sending goal:\n" + _GOAL_INDENT + _graph.message_to_yaml(goal))
             feedback = _print_feedback if args.feedback else None
             future = client.send_goal_async(goal, feedback_callback=feedback)

@@ -126,15 +126,23 @@ def _call(args: argparse.Namespace) -> int:
         node = _graph.cli_node(ctx, "requester")
         try:
             client = node.create_client(type_name, name)
-            # A fresh session needs a moment to discover the graph (ros2 asks its daemon).
-            client.wait_for_service(timeout_s=min(_graph.DEFAULT_SPIN_TIME_S, args.timeout or 1e9))
-            if not client.service_is_ready():
+            started = time.monotonic()
+
+            def ready() -> bool | None:
                 _refuse_other_type(ctx, name, type_name)
+                return True if client.service_is_ready() else None
+
+            # A fresh session needs a moment to discover the graph (ros2 asks its daemon).
+            _graph.settle(min(_graph.DEFAULT_SPIN_TIME_S, args.timeout or 1e9), ready)
+            if not ready():
                 print_line("waiting for service to become available...")
-                if not client.wait_for_service(timeout_s=args.timeout):
+                left = None if args.timeout is None else args.timeout - (time.monotonic() - started)
+                try:
+                    _graph.wait_until(ready, left, f"server for {name}")
+                except WaitTimeoutError:
                     raise WaitTimeoutError(
                         f"no server for {name} appeared within {float(args.timeout or 0.0)} s"
-                    )
+                    ) from None
             while True:
                 print_line(f"requester: making request: {_graph.message_repr(request)}\n")
                 last_call_s = time.monotonic()

@@ -349,17 +349,7 @@ def _topic_type(ctx: Context, name: str, given: str | None, timeout_s: float | N
     store = _graph.message_store()
     if given is not None:
         type_name = _graph.resolve_type(store, given, "msg")
-        _graph.settle(
-            min(_graph.DEFAULT_SPIN_TIME_S, timeout_s or 1e9),
-            lambda: _publisher_types(ctx, name) is not None,
-        )
-        offered = _publisher_types(ctx, name) or [type_name]
-        if type_name not in offered:
-            # Another type's data never matches this subscription: say so instead of waiting.
-            raise UsageError(
-                f"topic {name} is published as {', '.join(offered)}, not {type_name}"
-                f" (`ar4sim topic type {name}` prints it)"
-            )
+        _refuse_other_type(ctx, name, type_name)
         return type_name
     types = _graph.wait_until(
         lambda: _publisher_types(ctx, name), timeout_s, f"publisher on {name}"
@@ -369,6 +359,16 @@ def _topic_type(ctx: Context, name: str, given: str | None, timeout_s: float | N
             f"topic {name} carries more than one type ({', '.join(types)}); name the one to use"
         )
     return _graph.resolve_type(store, types[0], "msg")
+
+
+def _refuse_other_type(ctx: Context, name: str, type_name: str) -> None:
+    """Fail where `name` is published only as other types: their data would never match."""
+    offered = _publisher_types(ctx, name) or [type_name]
+    if type_name not in offered:
+        raise UsageError(
+            f"topic {name} is published as {', '.join(offered)}, not {type_name}"
+            f" (`ar4sim topic type {name}` prints it)"
+        )
 
 
 def _publisher_types(ctx: Context, name: str) -> list[str] | None:
@@ -419,6 +419,9 @@ def _echo(args: argparse.Namespace) -> int:
                     raise printer.error
                 if args.once and printer.count:
                     break
+                if not printer.count:
+                    # Publishers are discovered while we wait: one of another type ends it.
+                    _refuse_other_type(ctx, name, type_name)
                 if args.timeout is not None and time.monotonic() - started >= args.timeout:
                     if printer.count:
                         break
