@@ -60,3 +60,19 @@ def scene_blobs(browser: Browser, until: Any = None, timeout_s: float = 20.0) ->
         if until is None or until(blobs) or time.monotonic() > deadline:
             return blobs
         time.sleep(0.2)
+
+
+def settled_picture(browser: Browser, timeout_s: float = 20.0) -> Any:
+    """Return a screenshot once the arms stopped changing (viser fades new objects in)."""
+    from .pictures import yellow_mask
+
+    deadline = time.monotonic() + timeout_s
+    last = browser.screenshot()
+    while True:
+        time.sleep(0.3)
+        picture = browser.screenshot()
+        if (yellow_mask(picture) ^ yellow_mask(last)).sum() < 50:
+            return picture
+        if time.monotonic() > deadline:
+            raise AssertionError(f"the picture kept changing for {timeout_s} s")
+        last = picture

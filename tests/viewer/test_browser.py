@@ -14,7 +14,7 @@ from ar4sim.viewer.app import Viewer, ViewerOptions
 
 from .arms_rig import ArmsRig
 from .browser import Browser, ensure_chromium
-from .page import arm_sliders, click_slider, scene_blobs
+from .page import arm_sliders, click_slider, scene_blobs, settled_picture
 from .pictures import yellow_mask
 
 pytestmark = pytest.mark.timeout(120)
@@ -74,11 +74,11 @@ def test_the_page_shows_two_yellow_arms_apart(page: Page) -> None:
 def test_a_joint_slider_moves_the_arm_in_the_picture(page: Page) -> None:
     browser, left_arm = page.browser, page.rig.arms["/left"]
     before = scene_blobs(browser, until=lambda b: len(b) == 2)
-    picture_before = browser.screenshot()
+    picture_before = settled_picture(browser)
     browser.wait_for("document.body.innerText.includes('joint_trajectory_controller')")
     track = arm_sliders(browser, "left")[0]  # joint_1, base yaw
     click_slider(browser, track, 0.62)
-    deadline = time.monotonic() + 10
+    deadline = time.monotonic() + 20
     while not left_arm.goals and time.monotonic() < deadline:
         time.sleep(0.05)
     assert left_arm.goals, "the slider sent no goal to the left arm's trajectory controller"
@@ -91,9 +91,8 @@ def test_a_joint_slider_moves_the_arm_in_the_picture(page: Page) -> None:
     while abs(left_arm.positions()["joint_1"] - goal["joint_1"]) > 1e-3:
         assert time.monotonic() < deadline, "the stand-in controller never reached the goal"
         time.sleep(0.1)
-    time.sleep(1.0)
+    picture_after = settled_picture(browser)
     after = scene_blobs(browser)
-    picture_after = browser.screenshot()
     assert len(after) >= 1
     half = browser.width // 2
     # Rendering on the CPU dithers the grid and shadows a little: compare the yellow alone.

@@ -23,7 +23,7 @@ from ar4sim.graph import Context, Node, SingleThreadedExecutor
 from ar4sim.graph.qos import qos_profile_sensor_data
 
 from .browser import Browser, ensure_chromium
-from .page import arm_sliders, click_slider, scene_blobs
+from .page import arm_sliders, click_slider, scene_blobs, settled_picture
 from .pictures import yellow_blobs, yellow_mask
 
 REPO = Path(__file__).resolve().parents[2]
@@ -71,7 +71,7 @@ def test_the_page_during_a_run_shows_both_arms_and_moves_one(
             60, "both trajectory controllers were not shown active", log)
         blobs = scene_blobs(browser, until=lambda b: len(b) == 2)
         assert len(blobs) == 2 and blobs[1].first - blobs[0].last > 100, blobs
-        before = browser.screenshot()
+        before = settled_picture(browser)
         click_slider(browser, arm_sliders(browser, "left")[0], 0.62)
         goal = -2.96706 + 0.62 * 2 * 2.96706
 
@@ -80,8 +80,7 @@ def test_the_page_during_a_run_shows_both_arms_and_moves_one(
             return abs(joints.get("joint_1", 0.0) - goal) < 0.05
 
         _until(arrived, 30, f"joint_1 never reached {goal:.3f} (at {joints})", log)
-        time.sleep(1.0)
-        after = browser.screenshot()
+        after = settled_picture(browser)
         moved = yellow_mask(before) ^ yellow_mask(after)
         half = browser.width // 2
         assert moved[:, :half].sum() > 1000
