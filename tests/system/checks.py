@@ -7,6 +7,8 @@ checks, so they live here once and each test module calls them on its own runnin
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -36,6 +38,13 @@ JOINT_GOAL_TOLERANCE_RAD = 0.02
 UNMOVED_RAD = 1e-3
 JAW_OPEN_M = 0.014
 JAW_TOLERANCE_M = 0.001
+
+
+def run_together(*checks: Callable[[System], None], system: System) -> None:
+    """Run independent checks side by side (each mostly waits on the graph); raise the first."""
+    with ThreadPoolExecutor(max_workers=len(checks)) as pool:
+        for future in [pool.submit(check, system) for check in checks]:
+            future.result()
 
 
 def check_joint_states(system: System) -> None:

@@ -24,8 +24,7 @@ def system() -> Iterator[System]:
 
 
 def test_mk1_arms_come_up_with_their_controllers(system: System) -> None:
-    checks.check_joint_states(system)
-    checks.check_controllers(system)
+    checks.run_together(checks.check_joint_states, checks.check_controllers, system=system)
 
 
 def test_robot_description_and_tf_are_the_mk1(system: System) -> None:

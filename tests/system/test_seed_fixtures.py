@@ -33,8 +33,7 @@ def system(request: pytest.FixtureRequest) -> Iterator[System]:
 
 
 def test_joint_states_and_controllers(system: System) -> None:
-    checks.check_joint_states(system)
-    checks.check_controllers(system)
+    checks.run_together(checks.check_joint_states, checks.check_controllers, system=system)
 
 
 def test_left_trajectory_goal_succeeds_and_right_arm_stays(system: System) -> None:
