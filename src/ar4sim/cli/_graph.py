@@ -246,6 +246,35 @@ def wait_until(
         time.sleep(poll_s)
 
 
+def discover(ctx: Context, spin_time_s: float) -> None:
+    """Wait until the graph shows what the domain holds, for at least `spin_time_s`.
+
+    It also waits (up to four times as long) until every token a liveliness query finds has
+    reached the graph, so that on a loaded machine, where discovery is slow, a listing is not
+    made of half a graph.
+    """
+    from ar4sim.graph.liveliness import EntityToken
+
+    floor = time.monotonic() + spin_time_s
+    deadline = time.monotonic() + 4 * spin_time_s
+    wanted: set[tuple[str, int, int, str]] = set()
+    try:
+        replies = ctx.session.liveliness().get(ctx.graph.key_expr, timeout=4 * spin_time_s)
+        for reply in replies:
+            sample = reply.ok
+            token = EntityToken.parse(str(sample.key_expr)) if sample is not None else None
+            if token is not None:
+                wanted.add((token.zid, token.node_id, token.entity_id, token.kind.value))
+    except Exception:  # noqa: BLE001 - the query only shortens the wait; the floor still holds
+        wanted = set()
+
+    def seen() -> bool:
+        return wanted <= {(t.zid, t.node_id, t.entity_id, t.kind.value) for t in ctx.graph.tokens()}
+
+    while time.monotonic() < deadline and (time.monotonic() < floor or not seen()):
+        time.sleep(_POLL_S)
+
+
 def settle(spin_time_s: float, ready: Callable[[], bool | None] | None = None) -> None:
     """Give discovery `spin_time_s` to fill the graph, returning early once `ready()` holds."""
     deadline = time.monotonic() + spin_time_s

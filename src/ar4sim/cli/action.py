@@ -68,7 +68,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def _list(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
-        _graph.settle(args.spin_time)
+        _graph.discover(ctx, args.spin_time)
         actions = list(ctx.graph.actions().items())
     if args.count_actions:
         print_line(str(len(actions)))
@@ -97,7 +97,7 @@ def _type(args: argparse.Namespace) -> int:
 def _info(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.action_name, "action")
     with _graph.open_context() as ctx:
-        _graph.settle(args.spin_time)
+        _graph.discover(ctx, args.spin_time)
         clients, servers = _clients_and_servers(ctx, name)
     print_line(f"Action: {name}")
     for title, entries in (("Action clients", clients), ("Action servers", servers)):

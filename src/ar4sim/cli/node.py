@@ -86,7 +86,7 @@ def wait_for_node(ctx: Context, full_name: str, timeout_s: float | None) -> None
 
 def _list(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
-        _graph.settle(args.spin_time)
+        _graph.discover(ctx, args.spin_time)
         names = node_names(ctx, args.all)
     if args.count_nodes:
         print_line(str(len(names)))
@@ -106,7 +106,7 @@ def _info(args: argparse.Namespace) -> int:
     full_name = args.node_name if args.node_name.startswith("/") else "/" + args.node_name
     with _graph.open_context() as ctx:
         wait_for_node(ctx, full_name, args.timeout)
-        _graph.settle(_graph.DEFAULT_SPIN_TIME_S / 5)
+        _graph.discover(ctx, _graph.DEFAULT_SPIN_TIME_S / 5)
         info = ctx.graph.node(full_name)
         if info is None:
             raise CommandFailedError(f"node '{full_name}' left the graph")

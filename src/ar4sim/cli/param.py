@@ -235,7 +235,7 @@ def _list(args: argparse.Namespace) -> int:
             targets = [_absolute_node(args.node_name)]
             wait_for_node(ctx, targets[0], args.timeout)
         else:
-            _graph.settle(_graph.DEFAULT_SPIN_TIME_S)
+            _graph.discover(ctx, _graph.DEFAULT_SPIN_TIME_S)
             targets = node_names(ctx, args.include_hidden_nodes)
         node = _session(ctx)
         failed = False

@@ -71,7 +71,7 @@ def service_names_and_types(ctx: Context, include_hidden: bool) -> list[tuple[st
 
 def _list(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
-        _graph.settle(args.spin_time)
+        _graph.discover(ctx, args.spin_time)
         services = service_names_and_types(ctx, args.include_hidden_services)
     if args.count_services:
         print_line(str(len(services)))
@@ -83,7 +83,7 @@ def _list(args: argparse.Namespace) -> int:
 
 def _find(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
-        _graph.settle(args.spin_time)
+        _graph.discover(ctx, args.spin_time)
         services = service_names_and_types(ctx, args.include_hidden_services)
     found = [name for name, types in services if args.service_type in types]
     if args.count_services:

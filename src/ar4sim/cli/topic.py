@@ -26,6 +26,9 @@ if TYPE_CHECKING:
     from ar4sim.graph import Context, QoSProfile
     from ar4sim.graph.introspection import Endpoint
 
+_ROUTE_GRACE_S = 0.2
+"""Pause between seeing the subscriptions `pub -w` waits for and the first message."""
+
 DEFAULT_WINDOW_SIZE = 10000
 """Messages `hz` averages over, as ros2 (and rostopic before it) does."""
 
@@ -230,7 +233,7 @@ def _topics(ctx: Context, include_hidden: bool) -> list[tuple[str, list[str]]]:
 
 def _list(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
-        _graph.settle(args.spin_time)
+        _graph.discover(ctx, args.spin_time)
         topics = _topics(ctx, args.include_hidden_topics)
         counts = {
             name: (len(ctx.graph.publishers(name)), len(ctx.graph.subscriptions(name)))
@@ -259,7 +262,7 @@ def _list(args: argparse.Namespace) -> int:
 
 def _find(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
-        _graph.settle(args.spin_time)
+        _graph.discover(ctx, args.spin_time)
         found = [n for n, t in _topics(ctx, args.include_hidden_topics) if args.topic_type in t]
     if args.count_topics:
         print_line(str(len(found)))
@@ -588,6 +591,9 @@ def _wait_for_subscriptions(
     except WaitTimeoutError as exc:
         got = publisher.get_subscription_count()
         raise WaitTimeoutError(f"{exc} (found {got})") from None
+    # A subscription's liveliness token can reach us before its Zenoh subscriber's route does;
+    # a message sent in between would be lost, and with --once there is no second one.
+    time.sleep(_ROUTE_GRACE_S)
 
 
 @dataclass
