@@ -141,6 +141,8 @@ class _LoopSettings:
     use_pid: bool
     period_s: float
     gains: tuple[dict[str, float], ...]
+    velocity_error: bool
+    acceleration_error: bool
 
 
 _GAINS = ("p", "i", "d", "i_clamp", "i_clamp_max", "i_clamp_min", "ff_velocity_scale",
@@ -556,28 +558,32 @@ class JointTrajectoryController(ControllerInterface):
             period_s=self.update_period_s,
             gains=tuple({g: params.double(f"gains.{joint}.{g}") for g in _GAINS}
                         for joint in self._joints) if use_pid else (),
+            velocity_error=(HW_IF_VELOCITY in self._cmd_types
+                            or HW_IF_EFFORT in self._cmd_types),
+            acceleration_error=HW_IF_ACCELERATION in self._cmd_types,
         )
         self._settings_key = (params, self.cm_update_rate)
         self._settings_cache = settings
         return settings
 
     def _error(self, desired: TrajectoryPoint, current: TrajectoryPoint) -> TrajectoryPoint:
+        # Both points hold one value per joint (normalised trajectory, loaned states), so the
+        # loops zip without the length check, which costs more than the subtraction.
         dim = len(self._joints)
         wraps = self._continuous()
-        want, have = desired.positions, current.positions
-        pos = [want[k] - have[k] for k in range(dim)]
+        pos = [d - c for d, c in zip(desired.positions, current.positions, strict=False)]
         if True in wraps:
             for k in range(dim):
                 if wraps[k]:
                     pos[k] = math.remainder(pos[k], 2.0 * math.pi)
+        settings = self._settings()
         vel = [0.0] * dim
         acc = [0.0] * dim
-        if current.velocities and (HW_IF_VELOCITY in self._cmd_types
-                                   or HW_IF_EFFORT in self._cmd_types):
-            vel = [d - c for d, c in zip(desired.velocities, current.velocities, strict=True)]
-        if current.accelerations and HW_IF_ACCELERATION in self._cmd_types:
+        if current.velocities and settings.velocity_error:
+            vel = [d - c for d, c in zip(desired.velocities, current.velocities, strict=False)]
+        if current.accelerations and settings.acceleration_error:
             acc = [d - c for d, c in zip(desired.accelerations, current.accelerations,
-                                         strict=True)]
+                                         strict=False)]
         return TrajectoryPoint(pos, vel, acc, [], desired.time_from_start_s)
 
     def _set_hold(self) -> None:
@@ -725,7 +731,8 @@ class JointTrajectoryController(ControllerInterface):
                 values = command.accelerations or [0.0] * dim
             else:
                 values = command.effort or [0.0] * dim
-            for h, v in zip(handles, values, strict=True):
+            # One value per joint (the trajectory was normalised to the joints).
+            for h, v in zip(handles, values, strict=False):
                 h.set_value(v)
 
     def _publish(self, time_s: float, reference: TrajectoryPoint, error: TrajectoryPoint,

@@ -79,7 +79,8 @@ class Segment:
         elif order == 3:
             pos, vel, acc = _cubic_at(self._p0, self._coefficients, tau)
         else:
-            pos = [p0 + slope * tau for p0, slope in zip(self._p0, self._slope, strict=True)]
+            # p0 and slope were built together, one per joint: no length check needed.
+            pos = [p0 + slope * tau for p0, slope in zip(self._p0, self._slope, strict=False)]
             vel = list(self._slope)
             acc = [0.0] * len(pos)
         out = TrajectoryPoint(pos, vel, acc, [], tau)
@@ -103,7 +104,7 @@ def _cubic_at(
     p0s: list[float], coefficients: list[tuple[float, ...]], t: float
 ) -> tuple[list[float], list[float], list[float]]:
     pos, vel, acc = [], [], []
-    for p0, (v0, c2, c3) in zip(p0s, coefficients, strict=True):
+    for p0, (v0, c2, c3) in zip(p0s, coefficients, strict=False):
         pos.append(p0 + v0 * t + c2 * t * t + c3 * t * t * t)
         vel.append(v0 + 2.0 * c2 * t + 3.0 * c3 * t * t)
         acc.append(2.0 * c2 + 6.0 * c3 * t)
