@@ -108,6 +108,9 @@ class MujocoSystem(HardwareComponent):
         self._joints: list[_Joint] = []
         self._generation = -1
         self._qpos = self._qvel = self._ctrl = np.zeros(0)
+        self._position_reads: list[tuple[StateInterface, int]] = []
+        self._velocity_reads: list[tuple[StateInterface, int]] = []
+        self._effort_reads: list[tuple[StateInterface, int]] = []
         self._hook: HookHandle | None = None
         self.last_error = ""
 
@@ -160,6 +163,7 @@ class MujocoSystem(HardwareComponent):
             joints[mimic.joint_index].multiplier = mimic.multiplier
             joints[mimic.joint_index].offset = mimic.offset
         self._joints = joints
+        self._generation = -1  # new joints: look them up in the world again
         return CallbackReturn.SUCCESS
 
     def on_configure(self) -> CallbackReturn:
@@ -215,14 +219,12 @@ class MujocoSystem(HardwareComponent):
         data = self._world.data
         # Whole arrays as floats at once: cheaper than a numpy scalar per value.
         qpos, qvel = self._qpos.tolist(), self._qvel.tolist()
-        for joint in self._joints:
-            if joint.position_state is not None:
-                joint.position_state.set_value(qpos[joint.qpos])
-            if joint.velocity_state is not None:
-                joint.velocity_state.set_value(qvel[joint.dof])
-            if joint.effort_state is not None:
-                effort = data.qfrc_actuator[joint.dof] + data.qfrc_applied[joint.dof]
-                joint.effort_state.set_value(effort)
+        for handle, index in self._position_reads:
+            handle.set_value(qpos[index])
+        for handle, index in self._velocity_reads:
+            handle.set_value(qvel[index])
+        for handle, index in self._effort_reads:
+            handle.set_value(data.qfrc_actuator[index] + data.qfrc_applied[index])
         return ReturnType.OK
 
     def write(self, time_s: float, period_s: float) -> ReturnType:
@@ -339,6 +341,13 @@ class MujocoSystem(HardwareComponent):
         # bumps the generation): MjData builds a new view on every attribute access.
         data = world.data
         self._qpos, self._qvel, self._ctrl = data.qpos, data.qvel, data.ctrl
+        # What `read` copies, as (state, index) pairs: no per-joint attribute lookups there.
+        self._position_reads = [(j.position_state, j.qpos) for j in self._joints
+                                if j.position_state is not None]
+        self._velocity_reads = [(j.velocity_state, j.dof) for j in self._joints
+                                if j.velocity_state is not None]
+        self._effort_reads = [(j.effort_state, j.dof) for j in self._joints
+                              if j.effort_state is not None]
         self._generation = world.generation
         return True
 
