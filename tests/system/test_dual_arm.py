@@ -56,6 +56,17 @@ def test_left_tf_agrees_with_forward_kinematics(
     assert np.allclose([q[j] for j in ARM_JOINTS], left_goal.left_after, atol=1e-3)
 
 
+def test_each_manager_logs_under_its_own_name(system: System) -> None:
+    # As ros2_control does: `[left.controller_manager]: Activated controller '…'`, so the two
+    # arms' start-up lines can be told apart.
+    output = system.output()
+    for ns in ("left", "right"):
+        for name in ("joint_state_broadcaster", "joint_trajectory_controller",
+                     "gripper_controller"):
+            line = f"[{ns}.controller_manager]: Activated controller '{name}'"
+            assert line in output, f"no {line!r} in:\n{output}"
+
+
 def test_clock_advances(system: System) -> None:
     checks.check_clock_advances(system)
 

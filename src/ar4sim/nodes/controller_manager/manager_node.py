@@ -9,6 +9,7 @@ in simulated time, or `start_wall_clock()` runs it standalone.
 
 from __future__ import annotations
 
+import logging
 import threading
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -65,6 +66,8 @@ class ControllerManagerNode:
             hardware=hardware,
             controller_types=controller_types,
             namespace=self.node.get_namespace(),
+            # Under the node's own name, so each arm's loads and activations say whose they are.
+            logger=logging.getLogger(f"ar4sim.{self.log.name}"),
         )
         self.manager.on_failure = self._report_failure
         self._controller_nodes: dict[str, ControllerNode] = {}
