@@ -253,6 +253,8 @@ class JointTrajectoryController(ControllerInterface):
         # The last cycle's parts of `state_sample`, which is built from them when first asked
         # for (a cycle nobody listens to builds no message), with the sample built from them.
         self._state_parts: _StateParts | None = None
+        # The command values `_write` set this cycle, by interface type (None: nothing written).
+        self._written: dict[str, list[float]] | None = None
         self._state_built: tuple[_StateParts, ControllerStateSample] | None = None
         self.on_state: Callable[[ControllerStateSample], None] | None = None
         """Called with each cycle's state (the graph side publishes it); must not block."""
@@ -434,7 +436,9 @@ class JointTrajectoryController(ControllerInterface):
             return None
         if built is not None and built[0] is parts:
             return built[1]
-        time_s, reference, error, current, outputs, speed_scaling, start_s = parts
+        time_s, reference, error, current, taken, speed_scaling, start_s = parts
+        # As the handles hold them: floats, in lists of the sample's own.
+        outputs = {t: [float(v) for v in vs] for t, vs in taken.items()}
         output = TrajectoryPoint()
         isfinite = math.isfinite
         if all(all(map(isfinite, vs)) for vs in outputs.values()):
@@ -607,6 +611,7 @@ class JointTrajectoryController(ControllerInterface):
             goal = self._goal
             holding = self._holding
         self._current = self._read_state()
+        self._written = None
         traj = self._traj
         reference: TrajectoryPoint | None = None
         error: TrajectoryPoint | None = None
@@ -718,10 +723,12 @@ class JointTrajectoryController(ControllerInterface):
                 if self._cmd_types == [HW_IF_EFFORT] and command.effort:
                     u += command.effort[k]
                 out.append(u)
-            handles = self._cmd.get(HW_IF_VELOCITY) or self._cmd[HW_IF_EFFORT]
-            for h, u in zip(handles, out, strict=True):
+            kind = HW_IF_VELOCITY if self._cmd.get(HW_IF_VELOCITY) else HW_IF_EFFORT
+            for h, u in zip(self._cmd[kind], out, strict=True):
                 h.set_value(u)
+            self._written = {kind: out}
             return
+        written: dict[str, list[float]] = {}
         for t, handles in self._cmd.items():
             if t == HW_IF_POSITION:
                 values = command.positions
@@ -734,11 +741,16 @@ class JointTrajectoryController(ControllerInterface):
             # One value per joint (the trajectory was normalised to the joints).
             for h, v in zip(handles, values, strict=False):
                 h.set_value(v)
+            written[t] = values
+        self._written = written
 
     def _publish(self, time_s: float, reference: TrajectoryPoint, error: TrajectoryPoint,
                  settings: _LoopSettings) -> None:
-        # The command values are taken now: the resource manager may clamp them after update.
-        outputs = {t: [h.get_value() for h in hs] for t, hs in self._cmd.items()}
+        # The command values are taken now (the resource manager may clamp them after update):
+        # those written this cycle, else what the handles hold.
+        outputs = self._written
+        if outputs is None:
+            outputs = {t: [h.get_value() for h in hs] for t, hs in self._cmd.items()}
         traj = self._traj
         start_s = traj.start_time_s if traj is not None and traj.sampled_already else None
         self._state_parts = (time_s, reference, error, self._current, outputs,

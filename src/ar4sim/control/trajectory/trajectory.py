@@ -103,6 +103,8 @@ class Trajectory:
     @property
     def end_time_s(self) -> float:
         """Return the absolute time of the last point."""
+        if self._times:
+            return self._times[-1]
         return self.point_time_s(len(self.points) - 1)
 
     def sample(self, time_s: float, method: str = SPLINES) -> Sample | None:
