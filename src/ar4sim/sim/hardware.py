@@ -111,6 +111,9 @@ class MujocoSystem(HardwareComponent):
         self._position_reads: list[tuple[StateInterface, int]] = []
         self._velocity_reads: list[tuple[StateInterface, int]] = []
         self._effort_reads: list[tuple[StateInterface, int]] = []
+        self._servo_writes: list[tuple[int, CommandInterface | None, CommandInterface | None,
+                                       float, float, float, float]] = []
+        self._driven: list[_Joint] = []
         self._hook: HookHandle | None = None
         self.last_error = ""
 
@@ -234,41 +237,47 @@ class MujocoSystem(HardwareComponent):
         ctrl = self._ctrl
         isnan = math.isnan
         nan = math.nan
-        for joint in self._joints:
+        # min(max(·)) is written as comparisons (this runs per joint per cycle); NaN compares
+        # false and passes through.
+        for actuator, position_command, velocity_command, lead_s, lower, upper, limit in (
+            self._servo_writes
+        ):
+            position = nan if position_command is None else position_command.get_value()
+            velocity = nan if velocity_command is None else velocity_command.get_value()
+            # The model's servo does the driving: position set-point, else velocity.
+            if isnan(position):
+                if not isnan(velocity):
+                    ctrl[actuator] = velocity
+                continue
+            if position > upper:
+                position = upper
+            elif position < lower:
+                position = lower if lower <= upper else upper
+            if lead_s > 0.0 and not isnan(velocity):
+                if velocity > limit:
+                    velocity = limit
+                elif velocity < -limit:
+                    velocity = -limit
+                position += lead_s * velocity
+                if position > upper:
+                    position = upper
+                elif position < lower:
+                    position = lower if lower <= upper else upper
+            ctrl[actuator] = position
+        # Joints without a servo are driven every physics step from these targets (`_apply`).
+        for joint in self._driven:
             lower, upper = joint.lower, joint.upper
             handle = joint.position_command
             position = nan if handle is None else handle.get_value()
-            # min(max(·)) written as comparisons (the loop runs per joint per cycle); NaN
-            # compares false and passes through.
             if position > upper:
                 position = upper
             elif position < lower:
                 position = lower if lower <= upper else upper
             joint.position_target = position
             handle = joint.velocity_command
-            velocity = nan if handle is None else handle.get_value()
-            joint.velocity_target = velocity
+            joint.velocity_target = nan if handle is None else handle.get_value()
             handle = joint.effort_command
             joint.effort_target = nan if handle is None else handle.get_value()
-            if joint.actuator < 0:
-                continue
-            # The model's servo does the driving: position set-point, else velocity.
-            if isnan(position):
-                if not isnan(velocity):
-                    ctrl[joint.actuator] = velocity
-                continue
-            if joint.servo_lead_s > 0.0 and not isnan(velocity):
-                limit = joint.max_velocity
-                if velocity > limit:
-                    velocity = limit
-                elif velocity < -limit:
-                    velocity = -limit
-                position += joint.servo_lead_s * velocity
-                if position > upper:
-                    position = upper
-                elif position < lower:
-                    position = lower if lower <= upper else upper
-            ctrl[joint.actuator] = position
         return ReturnType.OK
 
     def _apply(self, world: World) -> None:
@@ -348,6 +357,14 @@ class MujocoSystem(HardwareComponent):
                                 if j.velocity_state is not None]
         self._effort_reads = [(j.effort_state, j.dof) for j in self._joints
                               if j.effort_state is not None]
+        # What `write` sets: each servo's input from its joint's commands, and the joints
+        # driven per step instead.
+        self._servo_writes = [
+            (j.actuator, j.position_command, j.velocity_command, j.servo_lead_s, j.lower,
+             j.upper, j.max_velocity)
+            for j in self._joints if j.actuator >= 0
+        ]
+        self._driven = [j for j in self._joints if j.actuator < 0]
         self._generation = world.generation
         return True
 
