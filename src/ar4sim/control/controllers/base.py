@@ -47,7 +47,10 @@ class ControllerInterface(ABC):
         self.raw_parameters: dict[str, object] = {}
         self.params = Parameters({})
         self.cm_update_rate = 0
-        self._rate_key: tuple[Parameters, int, int] | None = None
+        # update_rate as last worked out, and the parameters and manager rate it came from
+        self._rate_params: Parameters | None = None
+        self._rate_cm = -1
+        self._rate = 0
         self.joint_limits: dict[str, JointLimits] = {}
         self.robot_description = ""
         self.command_interfaces: list[LoanedCommandInterface] = []
@@ -64,12 +67,11 @@ class ControllerInterface(ABC):
     def update_rate(self) -> int:
         """Return this controller's rate in Hz (its own, or the manager's when 0)."""
         # The manager asks every cycle; parameters are replaced, never changed in place.
-        key = self._rate_key
-        if key is not None and key[0] is self.params and key[1] == self.cm_update_rate:
-            return key[2]
+        if self._rate_params is self.params and self._rate_cm == self.cm_update_rate:
+            return self._rate
         own = self.params.get("update_rate", 0)
         rate = own if isinstance(own, int) and own > 0 else self.cm_update_rate
-        self._rate_key = (self.params, self.cm_update_rate, rate)
+        self._rate_params, self._rate_cm, self._rate = self.params, self.cm_update_rate, rate
         return rate
 
     @property
