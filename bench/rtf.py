@@ -5,8 +5,9 @@ a graph of its own: a free loopback port, a random ROS domain), two AR4 arms spa
 real xacro at x = ∓0.5 m, each with its controller manager (joint_state_broadcaster,
 joint_trajectory_controller, gripper_controller) at 60 Hz on MuJoCo-backed hardware, both arms
 following back-and-forth trajectories, the world run by its own loop, unpaced (AR4SIM_RTF=0).
-Raw: `mj_step` alone on a fresh state of the same compiled model. Prints one JSON line:
-full_rtf, raw_rtf, ratio (goals: full_rtf >= 20, ratio >= 0.5).
+Raw: `mj_step` alone on a fresh state of the same compiled model, for as many steps. The two
+take turns in rounds, so that load from other work on the machine weighs on both. Prints one
+JSON line: full_rtf, raw_rtf, ratio (goals: full_rtf >= 20, ratio >= 0.5).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from ar4sim.sim.ros2_control_plugin import RobotControl, attach_controller_manag
 from ar4sim.sim.world import HookStage, World
 
 SIM_SECONDS = float(os.environ.get("BENCH_SIM_SECONDS", "10"))
+ROUNDS = 5
 CONTROLLERS = ("joint_state_broadcaster", "joint_trajectory_controller", "gripper_controller")
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 
@@ -112,12 +114,19 @@ def measure(context: Context) -> None:
 
 
 def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
-    """Return the wall times of the full run and of raw stepping, and the steps each took."""
+    """Return the wall times of the full run and of raw stepping, and the steps each took.
+
+    The run is cut into ROUNDS of equal simulated time; each round of the full run sits
+    between two half rounds of raw stepping, so that a change of machine load (the machine is
+    shared) hits both alike.
+    """
     steps = round(SIM_SECONDS / world.step_size_s)
     period = round(2.0 / world.step_size_s)  # each trajectory lasts 2 s, then the next one goes
-    stop = threading.Event()
     flip = [1.0]
-    end_ns, period_ns = steps * world.step_ns, period * world.step_ns
+    period_ns, last_ns = period * world.step_ns, steps * world.step_ns
+    round_steps = [steps * (k + 1) // ROUNDS - steps * k // ROUNDS for k in range(ROUNDS)]
+    stop = [threading.Event()]
+    end_ns = [0]
 
     def send_all(now_s: float) -> None:
         for i, robot in enumerate(robots):
@@ -126,28 +135,33 @@ def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
 
     def harness(w: World) -> None:
         # One hook for the bench's own work, so that its cost to the full run stays small:
-        # end the run once it is long enough, else start the next trajectories on time.
+        # start the next trajectories on time, end the round once it is long enough.
         now_ns = w.time_ns
-        if now_ns >= end_ns:
-            stop.set()
-            w.pause()  # the batch in flight ends here
-        elif now_ns % period_ns == 0:
+        if now_ns % period_ns == 0 and now_ns < last_ns:
             send_all(w.time_s)
+        if now_ns >= end_ns[0]:
+            stop[0].set()
+            w.pause()  # the batch in flight ends here
 
     send_all(world.time_s)
     world.add_hook(HookStage.AFTER_STEP, harness, "bench trajectories and end")
     model = world.model
-    # Raw stepping runs before and after, half each, so a change of machine load hits both.
-    raw_wall = raw_steps(model, steps // 2)
-    start = time.perf_counter()
-    world.run(stop)  # the world server's own loop
-    full_wall = time.perf_counter() - start
-    raw_wall += raw_steps(model, steps - steps // 2)
+    full_wall = raw_wall = 0.0
+    for count in round_steps:
+        raw_wall += raw_steps(model, count // 2)
+        end_ns[0] += count * world.step_ns
+        stop[0] = threading.Event()
+        world.unpause()
+        start = time.perf_counter()
+        world.run(stop[0])  # the world server's own loop
+        full_wall += time.perf_counter() - start
+        raw_wall += raw_steps(model, count - count // 2)
     moved = max(abs(float(v)) for v in world.data.qpos)
     assert moved > 0.05, "the arms did not follow their trajectories"
     assert world.time_ns == steps * world.step_ns
 
     return full_wall, raw_wall, steps
+
 
 if __name__ == "__main__":
     main()
