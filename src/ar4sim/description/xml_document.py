@@ -74,8 +74,11 @@ class XmlElement:
         return self.floats(name, 1)[0]
 
 
-def parse_xml(text: str, source: str = "<string>") -> XmlElement:
-    """Parse XML text into XmlElements; raise MalformedDescriptionError with the line if bad."""
+def read_xml_tree(text: str, source: str = "<string>") -> XmlElement | None:
+    """Return the root XmlElement of `text` (None if it has none); ExpatError if not well-formed.
+
+    Each layer that reads XML wraps the ExpatError, which carries the line, in its own exception.
+    """
     parser = xml.parsers.expat.ParserCreate()
     stack: list[XmlElement] = []
     roots: list[XmlElement] = []
@@ -101,8 +104,14 @@ def parse_xml(text: str, source: str = "<string>") -> XmlElement:
     parser.StartElementHandler = start
     parser.EndElementHandler = end
     parser.CharacterDataHandler = data
+    parser.Parse(text, True)
+    return roots[0] if roots else None
+
+
+def parse_xml(text: str, source: str = "<string>") -> XmlElement:
+    """Parse XML text into XmlElements; raise MalformedDescriptionError with the line if bad."""
     try:
-        parser.Parse(text, True)
+        root = read_xml_tree(text, source)
     except xml.parsers.expat.ExpatError as exc:
         raise MalformedDescriptionError(
             f"not well-formed XML ({xml.parsers.expat.ErrorString(exc.code)}, column "
@@ -110,6 +119,6 @@ def parse_xml(text: str, source: str = "<string>") -> XmlElement:
             source,
             exc.lineno,
         ) from exc
-    if not roots:
+    if root is None:
         raise MalformedDescriptionError("no root element", source)
-    return roots[0]
+    return root
