@@ -127,10 +127,7 @@ class Context:
             if any(n.get_fully_qualified_name() == fq_name for n in self._nodes):
                 return True
         # Tokens of this process are left out: they may lag behind a node just destroyed.
-        return any(
-            t.kind == EntityKind.NODE and t.zid != self.zid and t.node_fqn == fq_name
-            for t in self.graph.tokens()
-        )
+        return any(zid != self.zid for zid in self.graph.node_zids(fq_name))
 
     def _warn_duplicate(self, fq_name: str) -> None:
         self.duplicate_node_names += 1

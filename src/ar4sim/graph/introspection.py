@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -69,13 +69,30 @@ def _endpoint(token: EntityToken) -> Endpoint:
     )
 
 
+_WatchKey = tuple[EntityKind, str]
+"""What a waiter watches: an entity kind and its name (a node's fully qualified name)."""
+
+
+def _watch_key(token: EntityToken) -> _WatchKey:
+    return (token.kind, token.node_fqn if token.kind == EntityKind.NODE else token.topic)
+
+
 class GraphView:
-    """Live picture of one domain, fed by a liveliness subscriber (thread-safe)."""
+    """Live picture of one domain, fed by a liveliness subscriber (thread-safe).
+
+    Entries are indexed by kind and name, so a lookup by name costs the same in a graph of
+    thousands of entries as in one of ten. The lock guards the indexes only: waiters run their
+    conditions without it, and a new entry wakes only the waiters watching its kind and name
+    (and those that watch everything), so the thread delivering entries never queues behind them.
+    """
 
     def __init__(self, domain_id: int) -> None:
         self.domain_id = domain_id
+        self._lock = threading.Lock()
         self._tokens: dict[str, EntityToken] = {}
-        self._changed = threading.Condition()
+        self._by_kind: dict[EntityKind, dict[str, Endpoint]] = {kind: {} for kind in EntityKind}
+        self._by_name: dict[_WatchKey, dict[str, Endpoint]] = {}
+        self._waiters: dict[_WatchKey | None, set[threading.Event]] = {}
         self._listeners: tuple[Callable[[EntityToken, bool], None], ...] = ()
         self._subscriber: Any = None
         self.malformed_tokens = 0
@@ -139,12 +156,24 @@ class GraphView:
         if token is None:
             self.malformed_tokens += 1
             return
-        with self._changed:
+        watch = _watch_key(token)
+        with self._lock:
             if alive:
                 self._tokens[key] = token
+                endpoint = _endpoint(token)
+                self._by_kind[token.kind][key] = endpoint
+                self._by_name.setdefault(watch, {})[key] = endpoint
             else:
                 self._tokens.pop(key, None)
-            self._changed.notify_all()
+                self._by_kind[token.kind].pop(key, None)
+                named = self._by_name.get(watch)
+                if named is not None:
+                    named.pop(key, None)
+                    if not named:
+                        del self._by_name[watch]
+            woken = [*self._waiters.get(watch, ()), *self._waiters.get(None, ())]
+        for event in woken:
+            event.set()
         for listener in self._listeners:
             try:
                 listener(token, alive)
@@ -157,7 +186,7 @@ class GraphView:
 
     def tokens(self) -> list[EntityToken]:
         """Return every live token."""
-        with self._changed:
+        with self._lock:
             return list(self._tokens.values())
 
     def nodes(self) -> list[NodeInfo]:
@@ -192,7 +221,8 @@ class GraphView:
         return None
 
     def _endpoints(self, kinds: tuple[EntityKind, ...]) -> list[Endpoint]:
-        return [_endpoint(t) for t in self.tokens() if t.kind in kinds]
+        with self._lock:
+            return [e for kind in kinds for e in self._by_kind[kind].values()]
 
     def _names_and_types(
         self, kinds: tuple[EntityKind, ...], include_hidden_actions: bool
@@ -228,11 +258,11 @@ class GraphView:
         return {name: sorted(types) for name, types in sorted(result.items())}
 
     def _filtered(self, kind: EntityKind, name: str, type_name: str | None) -> list[Endpoint]:
-        return [
-            e
-            for e in self._endpoints((kind,))
-            if e.name == name and (type_name is None or e.type_name == type_name)
-        ]
+        with self._lock:
+            named = self._by_name.get((kind, name))
+            if named is None:
+                return []
+            return [e for e in named.values() if type_name is None or e.type_name == type_name]
 
     def publishers(self, topic: str, type_name: str | None = None) -> list[Endpoint]:
         """Return the publishers of `topic` (of `type_name` when given)."""
@@ -331,47 +361,98 @@ class GraphView:
 
     # -- waiting ---------------------------------------------------------------------------------
 
-    def wait_for(self, condition: Callable[[GraphView], bool], timeout_s: float) -> bool:
-        """Block until `condition(graph)` holds or `timeout_s` passes; return whether it held."""
+    def wait_for(
+        self,
+        condition: Callable[[GraphView], bool],
+        timeout_s: float,
+        watch: Iterable[tuple[EntityKind, str]] | None = None,
+    ) -> bool:
+        """Block until `condition(graph)` holds or `timeout_s` passes; return whether it held.
+
+        `watch` names the (kind, name) entries the condition depends on (a node's kind with its
+        fully qualified name); only their changes re-check it. Without it every change does.
+        The condition runs without the graph's lock, so it may call any query.
+        """
         deadline = time.monotonic() + timeout_s
-        with self._changed:
+        event = threading.Event()
+        keys: tuple[_WatchKey | None, ...] = (None,) if watch is None else tuple(watch)
+        with self._lock:
+            for key in keys:
+                self._waiters.setdefault(key, set()).add(event)
+        try:
             while True:
+                # Cleared before the check: a change during the check sets it again, so no
+                # change between the check and the wait goes unseen.
+                event.clear()
                 if condition(self):
                     return True
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
                     return False
-                self._changed.wait(min(remaining, 0.5))
+                # The periodic re-check is a safety net only; changes wake the wait at once.
+                event.wait(min(remaining, 0.5))
+        finally:
+            with self._lock:
+                for key in keys:
+                    waiters = self._waiters.get(key)
+                    if waiters is not None:
+                        waiters.discard(event)
+                        if not waiters:
+                            del self._waiters[key]
 
     def wait_for_node(self, fq_name: str, timeout_s: float) -> bool:
         """Wait until a node called `fq_name` is in the graph."""
-        return self.wait_for(lambda g: g.node(fq_name) is not None, timeout_s)
+        return self.wait_for(
+            lambda g: g.node_present(fq_name), timeout_s, watch=[(EntityKind.NODE, fq_name)]
+        )
+
+    def node_present(self, fq_name: str) -> bool:
+        """Return whether a node called `fq_name` is in the graph (a lookup by name)."""
+        with self._lock:
+            return bool(self._by_name.get((EntityKind.NODE, fq_name)))
+
+    def node_zids(self, fq_name: str) -> list[str]:
+        """Return the session ids of the nodes called `fq_name` (one per node of that name)."""
+        with self._lock:
+            return [e.zid for e in self._by_name.get((EntityKind.NODE, fq_name), {}).values()]
 
     def wait_for_service(
         self, service: str, timeout_s: float, type_name: str | None = None
     ) -> bool:
         """Wait until `service` has a server."""
-        return self.wait_for(lambda g: bool(g.service_servers(service, type_name)), timeout_s)
+        return self.wait_for(
+            lambda g: bool(g.service_servers(service, type_name)),
+            timeout_s,
+            watch=[(EntityKind.SERVICE, service)],
+        )
 
     def wait_for_publishers(
         self, topic: str, timeout_s: float, count: int = 1, type_name: str | None = None
     ) -> bool:
         """Wait until `topic` has at least `count` publishers."""
-        return self.wait_for(lambda g: len(g.publishers(topic, type_name)) >= count, timeout_s)
+        return self.wait_for(
+            lambda g: len(g.publishers(topic, type_name)) >= count,
+            timeout_s,
+            watch=[(EntityKind.PUBLISHER, topic)],
+        )
 
     def wait_for_subscriptions(
         self, topic: str, timeout_s: float, count: int = 1, type_name: str | None = None
     ) -> bool:
         """Wait until `topic` has at least `count` subscriptions."""
-        return self.wait_for(lambda g: len(g.subscriptions(topic, type_name)) >= count, timeout_s)
+        return self.wait_for(
+            lambda g: len(g.subscriptions(topic, type_name)) >= count,
+            timeout_s,
+            watch=[(EntityKind.SUBSCRIPTION, topic)],
+        )
 
     def wait_for_action_server(self, action: str, timeout_s: float) -> bool:
         """Wait until `action` has a server (its three services and feedback publisher)."""
+        services = [f"{action}/_action/{s}" for s in ("send_goal", "cancel_goal", "get_result")]
 
         def ready(g: GraphView) -> bool:
-            return bool(g.action_servers(action)) and all(
-                g.service_servers(f"{action}/_action/{s}")
-                for s in ("send_goal", "cancel_goal", "get_result")
-            )
+            return bool(g.action_servers(action)) and all(g.service_servers(s) for s in services)
 
-        return self.wait_for(ready, timeout_s)
+        watch = [(EntityKind.PUBLISHER, action + _ACTION_SUFFIX)]
+        watch += [(EntityKind.SERVICE, s) for s in services]
+        return self.wait_for(ready, timeout_s, watch=watch)
