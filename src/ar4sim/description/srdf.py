@@ -10,13 +10,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ar4sim.description.errors import (
-    DescriptionFileError,
     InvalidModelError,
     MalformedDescriptionError,
     expected_found,
 )
 from ar4sim.description.urdf import UrdfModel
-from ar4sim.description.xml_document import XmlElement, parse_xml
+from ar4sim.description.xml_document import XmlElement, parse_xml, read_document
 
 
 @dataclass(frozen=True)
@@ -97,14 +96,8 @@ class SemanticModel:
 
 def load_srdf(path: str | Path) -> SemanticModel:
     """Read and parse the SRDF file at `path`."""
-    file = Path(path)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DescriptionFileError(
-            f"cannot read the SRDF file ({exc.strerror or exc})", str(file)
-        ) from exc
-    return parse_srdf(text, source=str(file))
+    text, source = read_document(path, "SRDF")
+    return parse_srdf(text, source=source)
 
 
 def parse_srdf(text: str, source: str = "<string>") -> SemanticModel:

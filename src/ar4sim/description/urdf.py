@@ -11,12 +11,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ar4sim.description.errors import (
-    DescriptionFileError,
     InvalidModelError,
     MalformedDescriptionError,
     expected_found,
 )
-from ar4sim.description.xml_document import XmlElement, parse_xml
+from ar4sim.description.xml_document import XmlElement, parse_xml, read_document
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 # Joint types whose <limit> must give lower and upper bounds.
@@ -252,14 +251,8 @@ class UrdfModel:
 
 def load_urdf(path: str | Path) -> UrdfModel:
     """Read and parse the URDF file at `path`."""
-    file = Path(path)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DescriptionFileError(
-            f"cannot read the URDF file ({exc.strerror or exc})", str(file)
-        ) from exc
-    return parse_urdf(text, source=str(file))
+    text, source = read_document(path, "URDF")
+    return parse_urdf(text, source=source)
 
 
 def parse_urdf(text: str, source: str = "<string>") -> UrdfModel:

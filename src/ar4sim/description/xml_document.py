@@ -5,8 +5,13 @@ from __future__ import annotations
 import xml.parsers.expat
 from collections.abc import Iterator
 from dataclasses import dataclass, field
+from pathlib import Path
 
-from ar4sim.description.errors import MalformedDescriptionError, expected_found
+from ar4sim.description.errors import (
+    DescriptionFileError,
+    MalformedDescriptionError,
+    expected_found,
+)
 
 
 @dataclass
@@ -122,3 +127,14 @@ def parse_xml(text: str, source: str = "<string>") -> XmlElement:
     if root is None:
         raise MalformedDescriptionError("no root element", source)
     return root
+
+
+def read_document(path: str | Path, kind: str) -> tuple[str, str]:
+    """Return the text of the `kind` file ("URDF", "SRDF") at `path`, and its name for errors."""
+    file = Path(path)
+    try:
+        return file.read_text(encoding="utf-8"), str(file)
+    except OSError as exc:
+        raise DescriptionFileError(
+            f"cannot read the {kind} file ({exc.strerror or exc})", str(file)
+        ) from exc
