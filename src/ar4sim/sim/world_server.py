@@ -33,6 +33,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ar4sim.graph.qos import HistoryPolicy, QoSProfile
 from ar4sim.sim.errors import SimError
 from ar4sim.sim.pose import Pose
 from ar4sim.sim.ros2_control_plugin import (
@@ -52,6 +53,8 @@ if TYPE_CHECKING:
 NODE_NAME = "gz_server"
 CLOCK_TOPIC = "/clock"
 # Wall time between two /clock messages at least (s): enough for any sim-time node.
+SPAWN_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL)
+"""Gazebo answers every spawn request: many arms starting at once must not push one out."""
 _MIN_CLOCK_WALL_PERIOD_S = 0.001
 # While paused, /clock repeats at this wall period (s).
 _IDLE_CLOCK_PERIOD_S = 0.1
@@ -120,7 +123,10 @@ class WorldServer:
             "ros_gz_interfaces/srv/ControlWorld", control_service(name), self._on_control
         )
         self.node.create_service(
-            "ros_gz_interfaces/srv/SpawnEntity", create_service(name), self._on_create
+            "ros_gz_interfaces/srv/SpawnEntity",
+            create_service(name),
+            self._on_create,
+            qos_profile=SPAWN_QOS,
         )
         self.node.create_service(
             "ros_gz_interfaces/srv/DeleteEntity", remove_service(name), self._on_remove
