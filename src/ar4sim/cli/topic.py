@@ -273,23 +273,23 @@ def _find(args: argparse.Namespace) -> int:
 
 
 def _wait_for_topic(ctx: Context, name: str, timeout_s: float | None) -> list[str]:
-    """Return the types of topic `name` once the graph shows it, waiting up to timeout_s."""
+    """Return the types of topic `name` once the graph shows it; fail if it does not in time."""
 
     def types() -> list[str] | None:
         return ctx.graph.topics(include_actions=True).get(name)
 
-    return _graph.wait_until(types, timeout_s, f"topic {name}")
+    try:
+        return _graph.wait_until(types, timeout_s, f"topic {name}")
+    except WaitTimeoutError:
+        raise CommandFailedError(
+            f"unknown topic '{name}' (`ar4sim topic list` lists them)"
+        ) from None
 
 
 def _info(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.topic_name)
     with _graph.open_context() as ctx:
-        try:
-            types = _wait_for_topic(ctx, name, args.timeout)
-        except WaitTimeoutError:
-            raise CommandFailedError(
-                f"unknown topic '{name}' (`ar4sim topic list` lists them)"
-            ) from None
+        types = _wait_for_topic(ctx, name, args.timeout)
         publishers = ctx.graph.publishers(name)
         subscribers = ctx.graph.subscriptions(name)
     end = "\n\n" if args.verbose else "\n"
@@ -336,12 +336,7 @@ def _endpoint_text(info: Endpoint, kind: str) -> str:
 def _type(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.topic_name)
     with _graph.open_context() as ctx:
-        try:
-            types = _wait_for_topic(ctx, name, args.timeout)
-        except WaitTimeoutError:
-            raise CommandFailedError(
-                f"unknown topic '{name}' (`ar4sim topic list` lists them)"
-            ) from None
+        types = _wait_for_topic(ctx, name, args.timeout)
     for type_name in types:
         print_line(type_name)
     return EXIT_OK
