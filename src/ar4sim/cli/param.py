@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 import re
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.cli import _graph
@@ -218,6 +220,18 @@ def _session(ctx: Context) -> Node:
     return _graph.cli_node(ctx, "param")
 
 
+@contextmanager
+def _parameter_client(target: str, timeout_s: float) -> Iterator[_ParameterClient]:
+    """Yield a client of node `target`'s parameter services once the graph shows the node."""
+    with _graph.open_context() as ctx:
+        wait_for_node(ctx, target, timeout_s)
+        node = _session(ctx)
+        try:
+            yield _ParameterClient(node, target, timeout_s)
+        finally:
+            node.destroy_node()
+
+
 # ----------------------------------------------------------------------------- verbs
 
 
@@ -268,13 +282,8 @@ def _list(args: argparse.Namespace) -> int:
 
 def _get(args: argparse.Namespace) -> int:
     target = _absolute_node(args.node_name)
-    with _graph.open_context() as ctx:
-        wait_for_node(ctx, target, args.timeout)
-        node = _session(ctx)
-        try:
-            values = _ParameterClient(node, target, args.timeout).values([args.parameter_name])
-        finally:
-            node.destroy_node()
+    with _parameter_client(target, args.timeout) as client:
+        values = client.values([args.parameter_name])
     if not values or int(values[0].type) == 0:
         raise CommandFailedError(
             f"parameter '{args.parameter_name}' is not set on {target}"
@@ -290,15 +299,8 @@ def _get(args: argparse.Namespace) -> int:
 def _set(args: argparse.Namespace) -> int:
     target = _absolute_node(args.node_name)
     parameter = {"name": args.parameter_name, "value": value_fields(args.value)}
-    with _graph.open_context() as ctx:
-        wait_for_node(ctx, target, args.timeout)
-        node = _session(ctx)
-        try:
-            response = _ParameterClient(node, target, args.timeout).call(
-                "set_parameters", {"parameters": [parameter]}
-            )
-        finally:
-            node.destroy_node()
+    with _parameter_client(target, args.timeout) as client:
+        response = client.call("set_parameters", {"parameters": [parameter]})
     result = response.results[0]
     reason = f": {result.reason}" if result.reason else ""
     if result.successful:
@@ -332,19 +334,13 @@ def describe_text(descriptor: Any) -> str:
 
 def _describe(args: argparse.Namespace) -> int:
     target = _absolute_node(args.node_name)
-    with _graph.open_context() as ctx:
-        wait_for_node(ctx, target, args.timeout)
-        node = _session(ctx)
-        try:
-            client = _ParameterClient(node, target, args.timeout)
-            wanted = list(args.parameter_names)
-            descriptors = client.descriptors(wanted)
-            # A node answers no descriptor at all when one name is unknown: say which.
-            missing = (
-                [] if len(descriptors) == len(wanted) else sorted(set(wanted) - set(client.names()))
-            )
-        finally:
-            node.destroy_node()
+    with _parameter_client(target, args.timeout) as client:
+        wanted = list(args.parameter_names)
+        descriptors = client.descriptors(wanted)
+        # A node answers no descriptor at all when one name is unknown: say which.
+        missing = (
+            [] if len(descriptors) == len(wanted) else sorted(set(wanted) - set(client.names()))
+        )
     if missing or len(descriptors) != len(wanted):
         raise CommandFailedError(
             f"parameter(s) {', '.join(missing or wanted)} not declared on {target}"
@@ -385,15 +381,8 @@ def _load(args: argparse.Namespace) -> int:
         ]
     except ParameterError as exc:
         raise UsageError(f"{args.parameter_file}: {exc}") from None
-    with _graph.open_context() as ctx:
-        wait_for_node(ctx, target, args.timeout)
-        node = _session(ctx)
-        try:
-            response = _ParameterClient(node, target, args.timeout).call(
-                "set_parameters", {"parameters": parameters}
-            )
-        finally:
-            node.destroy_node()
+    with _parameter_client(target, args.timeout) as client:
+        response = client.call("set_parameters", {"parameters": parameters})
     failed = False
     for name, result in zip(values, response.results, strict=False):
         reason = f": {result.reason}" if result.reason else ""
@@ -409,15 +398,9 @@ def _dump(args: argparse.Namespace) -> int:
     import yaml
 
     target = _absolute_node(args.node_name)
-    with _graph.open_context() as ctx:
-        wait_for_node(ctx, target, args.timeout)
-        node = _session(ctx)
-        try:
-            client = _ParameterClient(node, target, args.timeout)
-            names = client.names()
-            values = client.values(names) if names else []
-        finally:
-            node.destroy_node()
+    with _parameter_client(target, args.timeout) as client:
+        names = client.names()
+        values = client.values(names) if names else []
     flat = {name: value_to_python(value) for name, value in zip(names, values, strict=False)}
     print_line(yaml.safe_dump({target: {"ros__parameters": nest(flat)}}, default_flow_style=False))
     return EXIT_OK
