@@ -10,13 +10,14 @@ from __future__ import annotations
 import argparse
 import contextlib
 import functools
+import io
 import math
 import os
 import re
 import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TextIO, TypeVar
 
 if TYPE_CHECKING:
     from ar4sim.graph import Context, Node
@@ -72,11 +73,8 @@ def command(
             return exc.exit_code
         except KeyboardInterrupt:
             return interrupted
-        except BrokenPipeError:
-            # The reader went away (`| head`): stop writing, quietly, as line tools do.
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, sys.stdout.fileno())
-            return EXIT_OK
+        except (BrokenPipeError, StdoutClosedError):
+            return stdout_closed()
         except Exception as exc:
             code = _layer_error_code(exc)
             if code is None:
@@ -85,6 +83,86 @@ def command(
             return code
 
     return run
+
+
+class StdoutClosedError(BaseException):
+    """Standard output's reader went away (`| head`): the command ends, quietly.
+
+    A BaseException, as KeyboardInterrupt is: an executor keeps going after a callback's
+    Exception, and an echo callback that went on writing would print one traceback per message.
+    """
+
+
+class ClosedPipeGuard(io.TextIOBase):
+    """Standard output that raises StdoutClosedError where the stream raises BrokenPipeError."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        """Write `text` to the stream."""
+        try:
+            return self.stream.write(text)
+        except BrokenPipeError as exc:
+            raise StdoutClosedError from exc
+
+    def flush(self) -> None:
+        """Flush the stream."""
+        try:
+            self.stream.flush()
+        except BrokenPipeError as exc:
+            raise StdoutClosedError from exc
+
+    def fileno(self) -> int:
+        """Return the stream's file descriptor."""
+        return self.stream.fileno()
+
+    def isatty(self) -> bool:
+        """Return whether the stream is a terminal."""
+        return self.stream.isatty()
+
+    def writable(self) -> bool:
+        """Return True: standard output is written."""
+        return True
+
+    @property
+    def encoding(self) -> str:  # type: ignore[override]
+        """Return the stream's encoding."""
+        return self.stream.encoding
+
+
+@contextlib.contextmanager
+def guarded_stdout() -> Iterator[None]:
+    """Route `sys.stdout` through a ClosedPipeGuard while the block runs (every verb's output)."""
+    if isinstance(sys.stdout, ClosedPipeGuard):
+        yield
+        return
+    original = sys.stdout
+    sys.stdout = ClosedPipeGuard(original)  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        sys.stdout = original
+
+
+def stdout_closed() -> int:
+    """Stop writing to a standard output whose reader went away; return the exit code (0).
+
+    ros2 has no handling of its own (the error ends it with a traceback); a command whose
+    output was cut short by `| head` did what was asked, so it ends quietly with 0, and what is
+    still buffered, or printed later, goes to the null device instead of raising again.
+    """
+    stream = sys.stdout.stream if isinstance(sys.stdout, ClosedPipeGuard) else sys.stdout
+    try:
+        fd = stream.fileno()
+    except (OSError, ValueError):
+        return EXIT_OK  # not a real file (a test's capture): nothing to silence
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, fd)
+    finally:
+        os.close(devnull)
+    return EXIT_OK
 
 
 def _layer_error_code(exc: Exception) -> int | None:

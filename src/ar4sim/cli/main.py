@@ -8,8 +8,11 @@ their functions, so that `ar4sim --help` and `ar4sim launch` start fast.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import sys
+
+from ar4sim.cli._graph import StdoutClosedError, guarded_stdout, stdout_closed
 
 # Verb modules, in the order `--help` lists them. Add a verb by adding its module here.
 VERBS: tuple[str, ...] = (
@@ -50,7 +53,13 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        code: int = func(args)
+        # Every verb's output goes through the guard: a closed pipe ends the command quietly.
+        # A launch routes its own output (its processes' lines) and shuts them down itself.
+        with guarded_stdout() if args.verb != "launch" else contextlib.nullcontext():
+            code: int = func(args)
+            sys.stdout.flush()
     except KeyboardInterrupt:
         return 130
+    except (BrokenPipeError, StdoutClosedError):
+        return stdout_closed()
     return code
