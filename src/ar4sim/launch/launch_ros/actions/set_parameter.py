@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 from ar4sim.launch.action import Action
 from ar4sim.launch.frontend.expose import expose_action
+from ar4sim.launch.launch_ros.scoped_list import append_scoped
 from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
     describe_substitutions,
     normalize_to_list_of_substitutions,
@@ -51,8 +52,5 @@ class SetParameter(Action):
 
         name = perform_substitutions(context, self.__name)
         value = evaluate_parameter_value(context, self.__value, name)
-        context.launch_configurations[GLOBAL_PARAMS] = [
-            *context.launch_configurations.get(GLOBAL_PARAMS, []),
-            (name, value),
-        ]
+        append_scoped(context, GLOBAL_PARAMS, (name, value))
         return None

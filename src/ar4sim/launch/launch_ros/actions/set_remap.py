@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 from ar4sim.launch.action import Action
 from ar4sim.launch.frontend.expose import expose_action
+from ar4sim.launch.launch_ros.scoped_list import append_scoped
 from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
     describe_substitutions,
     normalize_to_list_of_substitutions,
@@ -55,8 +56,5 @@ class SetRemap(Action):
             perform_substitutions(context, self.__src),
             perform_substitutions(context, self.__dst),
         )
-        context.launch_configurations[ROS_REMAPS] = [
-            *context.launch_configurations.get(ROS_REMAPS, []),
-            pair,
-        ]
+        append_scoped(context, ROS_REMAPS, pair)
         return None
