@@ -433,14 +433,22 @@ class ControllerManager:
             rm = self.resource_manager
             failed_hw = rm.read(time_s, period_s)
             failed: list[str] = []
+            manager_rate = self.update_rate
             for record in self._controllers.values():
-                if record.controller.state is not LifecycleState.ACTIVE:
+                controller = record.controller
+                if controller.state is not LifecycleState.ACTIVE:
                     continue
-                ctrl_period = self._due(record, time_s, period_s)
-                if ctrl_period is None:
-                    continue
+                rate = controller.update_rate
+                if rate <= 0 or rate >= manager_rate:  # every cycle: the common case
+                    last_s = record.last_update_s
+                    ctrl_period = period_s if last_s is None else time_s - last_s
+                else:
+                    slower = self._slower_period(record, rate, time_s)
+                    if slower is None:
+                        continue
+                    ctrl_period = slower
                 try:
-                    result = record.controller.update(time_s, ctrl_period)
+                    result = controller.update(time_s, ctrl_period)
                     why = "" if result is ReturnType.OK else f"update returned {result}"
                 except Exception as exc:  # isolate: one controller's bug stops only it
                     why = f"update raised {type(exc).__name__}: {exc}"
@@ -457,10 +465,8 @@ class ControllerManager:
                 return CycleStatus(time_s, tuple(failed), tuple(failed_hw))
             return CycleStatus(time_s)
 
-    def _due(self, record: ControllerRecord, time_s: float, period_s: float) -> float | None:
-        rate = record.controller.update_rate
-        if rate <= 0 or rate >= self.update_rate:
-            return period_s if record.last_update_s is None else time_s - record.last_update_s
+    def _slower_period(self, record: ControllerRecord, rate: int, time_s: float) -> float | None:
+        """Return the period of a controller slower than the loop when it is due, else None."""
         own_period = 1.0 / rate
         if record.last_update_s is None:
             return own_period
