@@ -7,8 +7,12 @@ was expected and what was found, the way a compiler reports.
 from __future__ import annotations
 
 
-class DescriptionError(Exception):
-    """A robot description (xacro, URDF, SRDF, YAML, mesh) that cannot be used."""
+class SourceLocatedError(Exception):
+    """An error about a file: `source` (or "<string>") and 1-based `line` (0: unknown).
+
+    Both appear in front of the message the way a compiler prints them; the layers that read
+    files (descriptions, worlds) derive their file errors from it.
+    """
 
     def __init__(self, message: str, source: str = "<string>", line: int = 0) -> None:
         self.message = message
@@ -16,6 +20,10 @@ class DescriptionError(Exception):
         self.line = line
         where = f"{source}:{line}" if line else source
         super().__init__(f"{where}: {message}")
+
+
+class DescriptionError(SourceLocatedError):
+    """A robot description (xacro, URDF, SRDF, YAML, mesh) that cannot be used."""
 
 
 class DescriptionFileError(DescriptionError):

@@ -2,24 +2,19 @@
 
 from __future__ import annotations
 
+from ar4sim.description.errors import SourceLocatedError
+
 
 class SimError(Exception):
     """Anything the simulated world refuses: a bad world file, a spawn that cannot be done."""
 
 
-class WorldFileError(SimError):
+class WorldFileError(SimError, SourceLocatedError):
     """A world or model file that does not parse, or holds a value that cannot be used.
 
     `source` is the file (or "<string>") and `line` the 1-based line of the offending element
     (0 where unknown); both appear in front of the message the way a compiler prints them.
     """
-
-    def __init__(self, message: str, source: str = "<string>", line: int = 0) -> None:
-        self.message = message
-        self.source = source
-        self.line = line
-        where = f"{source}:{line}" if line else source
-        super().__init__(f"{where}: {message}")
 
 
 class SpawnError(SimError):
