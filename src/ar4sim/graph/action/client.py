@@ -121,13 +121,15 @@ class ActionClient:
             node, self._desc.status, f"{prefix}/status", self._on_status,
             qos_profile_action_status_default, group, direct=True,
         )  # fmt: skip
-        for entity in (
+        # The entities the action is made of, tracked by the node and destroyed with the client.
+        self._endpoints: tuple[Client | Subscription, ...] = (
             self._send_goal,
             self._cancel,
             self._get_result,
             self._feedback_sub,
             self._status_sub,
-        ):
+        )
+        for entity in self._endpoints:
             node._track(entity)
         self._destroyed = False
 
@@ -249,11 +251,5 @@ class ActionClient:
         if self._destroyed:
             return
         self._destroyed = True
-        for entity in (
-            self._send_goal,
-            self._cancel,
-            self._get_result,
-            self._feedback_sub,
-            self._status_sub,
-        ):
+        for entity in self._endpoints:
             entity.destroy()

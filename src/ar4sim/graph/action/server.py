@@ -214,7 +214,13 @@ class ActionServer:
         self._status_pub = Publisher(
             node, self._desc.status, f"{prefix}/status", qos_profile_action_status_default
         )
-        for entity in (*self._services, self._feedback_pub, self._status_pub):
+        # The entities the action is made of, tracked by the node and destroyed with the server.
+        self._endpoints: tuple[Service | Publisher, ...] = (
+            *self._services,
+            self._feedback_pub,
+            self._status_pub,
+        )
+        for entity in self._endpoints:
             node._track(entity)
         node._track(self)
         self._expiry_timer = node.create_timer(
@@ -395,8 +401,7 @@ class ActionServer:
             return
         self._destroyed = True
         self._expiry_timer.destroy()
-        entities: list[Any] = [*self._services, self._feedback_pub, self._status_pub]
-        for entity in entities:
+        for entity in self._endpoints:
             entity.destroy()
         self.node._forget(self)
 
