@@ -11,11 +11,10 @@ from pathlib import Path
 
 from ar4sim.description.errors import (
     InvalidModelError,
-    MalformedDescriptionError,
     expected_found,
 )
 from ar4sim.description.urdf import UrdfModel
-from ar4sim.description.xml_document import XmlElement, parse_xml, read_document
+from ar4sim.description.xml_document import XmlElement, parse_root, read_document
 
 
 @dataclass(frozen=True)
@@ -102,11 +101,7 @@ def load_srdf(path: str | Path) -> SemanticModel:
 
 def parse_srdf(text: str, source: str = "<string>") -> SemanticModel:
     """Parse SRDF text into a SemanticModel; group states must name a defined group."""
-    root = parse_xml(text, source)
-    if root.tag != "robot":
-        raise MalformedDescriptionError(
-            expected_found("root element", "<robot>", f"<{root.tag}>"), source, root.line
-        )
+    root = parse_root(text, source, "robot")
     groups: dict[str, Group] = {}
     for element in root.findall("group"):
         group = _group(element)

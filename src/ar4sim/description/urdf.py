@@ -15,7 +15,7 @@ from ar4sim.description.errors import (
     MalformedDescriptionError,
     expected_found,
 )
-from ar4sim.description.xml_document import XmlElement, parse_xml, read_document
+from ar4sim.description.xml_document import XmlElement, parse_root, read_document
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 # Joint types whose <limit> must give lower and upper bounds.
@@ -257,11 +257,7 @@ def load_urdf(path: str | Path) -> UrdfModel:
 
 def parse_urdf(text: str, source: str = "<string>") -> UrdfModel:
     """Parse URDF text into a UrdfModel, checking names, the tree, limits and mimics."""
-    root = parse_xml(text, source)
-    if root.tag != "robot":
-        raise MalformedDescriptionError(
-            expected_found("root element", "<robot>", f"<{root.tag}>"), source, root.line
-        )
+    root = parse_root(text, source, "robot")
     materials: dict[str, tuple[float, float, float, float]] = {}
     for element in root.findall("material"):
         rgba = _rgba(element)

@@ -129,6 +129,16 @@ def parse_xml(text: str, source: str = "<string>") -> XmlElement:
     return root
 
 
+def parse_root(text: str, source: str, tag: str) -> XmlElement:
+    """Parse XML text whose root element must be `<tag>`; return that root."""
+    root = parse_xml(text, source)
+    if root.tag != tag:
+        raise MalformedDescriptionError(
+            expected_found("root element", f"<{tag}>", f"<{root.tag}>"), source, root.line
+        )
+    return root
+
+
 def read_document(path: str | Path, kind: str) -> tuple[str, str]:
     """Return the text of the `kind` file ("URDF", "SRDF") at `path`, and its name for errors."""
     file = Path(path)
