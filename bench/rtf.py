@@ -15,8 +15,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import random
-import socket
 import threading
 import time
 
@@ -29,6 +27,7 @@ from ar4sim.packages.index import get_package_share_directory
 from ar4sim.sim.pose import Pose
 from ar4sim.sim.ros2_control_plugin import RobotControl, attach_controller_manager, find_plugin
 from ar4sim.sim.world import HookStage, World
+from startup import isolate_graph  # a sibling script; `python bench/rtf.py` puts bench/ first
 
 SIM_SECONDS = float(os.environ.get("BENCH_SIM_SECONDS", "10"))
 ROUNDS = 5
@@ -77,15 +76,6 @@ def raw_steps(model: mujoco.MjModel, count: int) -> float:
     for _ in range(count):
         mujoco.mj_step(model, data)
     return time.perf_counter() - start
-
-
-def isolate_graph() -> None:
-    """Put the bench's graph on a free loopback port and a domain no user runs."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    os.environ["AR4SIM_ROUTER"] = f"tcp/127.0.0.1:{port}"
-    os.environ["ROS_DOMAIN_ID"] = str(random.randint(201, 230))
 
 
 def main() -> None:
