@@ -1,6 +1,7 @@
-"""The base of actions that give an evaluated name an evaluated value in a mapping of the context.
+"""The base of actions that evaluate a name and a value, then store the pair in the context.
 
-`<let name= value=>` and `<set_env name= value=>` differ only in the mapping they write to.
+`<let name= value=>`, `<set_env name= value=>` and `<set_remap from= to=>` differ only in where
+they store it.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ if TYPE_CHECKING:
 
 
 class AssignmentAction(Action):
-    """Set `name` to `value` (both substitutions) in the mapping that `target` returns."""
+    """Evaluate `name` and `value` (both substitutions) and hand them to `assign`."""
 
     def __init__(
         self, name: SomeSubstitutionsType, value: SomeSubstitutionsType, **kwargs: Any
@@ -46,12 +47,12 @@ class AssignmentAction(Action):
         name, value = describe_substitutions(self.__name), describe_substitutions(self.__value)
         return f"{type(self).__name__}({name}, {value})"
 
-    def target(self, context: LaunchContext) -> dict[str, Any]:
-        """Return the mapping of `context` that this action writes to."""
-        raise NotImplementedError(f"{type(self).__name__} names no mapping to write to")
+    def assign(self, context: LaunchContext, name: str, value: str) -> None:
+        """Store the evaluated `value` under the evaluated `name`."""
+        raise NotImplementedError(f"{type(self).__name__} does not say where to store its value")
 
     def execute(self, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
-        """Evaluate the name, then the value, and store the value under the name."""
+        """Evaluate the name, then the value, and store the pair."""
         name = perform_substitutions(context, self.__name)
-        self.target(context)[name] = perform_substitutions(context, self.__value)
+        self.assign(context, name, perform_substitutions(context, self.__value))
         return None

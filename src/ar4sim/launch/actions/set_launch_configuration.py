@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from ar4sim.launch.assignment_action import AssignmentAction
 from ar4sim.launch.frontend.expose import expose_action
@@ -22,6 +22,6 @@ class SetLaunchConfiguration(AssignmentAction):
         """Build from `<let name= value=>`."""
         return cls.parse_name_value(entity, parser)
 
-    def target(self, context: LaunchContext) -> dict[str, Any]:
-        """Return `context.launch_configurations`."""
-        return context.launch_configurations
+    def assign(self, context: LaunchContext, name: str, value: str) -> None:
+        """Set the configuration."""
+        context.launch_configurations[name] = value
