@@ -7,6 +7,7 @@ import uuid
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from ar4sim.graph.action.endpoint import ActionEndpoint
 from ar4sim.graph.action.goal_status import GoalStatus
 from ar4sim.graph.action.server import uuid_bytes, uuid_msg
 from ar4sim.graph.callback_groups import CallbackGroup
@@ -70,7 +71,7 @@ class ClientGoalHandle:
         return future.result()
 
 
-class ActionClient:
+class ActionClient(ActionEndpoint):
     """Client of one action (rclpy's ActionClient)."""
 
     def __init__(
@@ -81,14 +82,7 @@ class ActionClient:
         *,
         callback_group: CallbackGroup | None = None,
     ) -> None:
-        from ar4sim.graph.node import _type_name
-
-        node._check_alive()
-        self.node = node
-        self.action_type = _type_name(action_type)
-        self._store = node.context.store
-        self._desc = self._store.action(self.action_type)
-        self.action_name = node.resolve_topic_name(action_name)
+        super().__init__(node, action_type, action_name)
         group = callback_group or node.default_callback_group
         self.callback_group = group
         prefix = f"{self.action_name}/_action"

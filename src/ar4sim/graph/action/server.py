@@ -15,6 +15,7 @@ import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from ar4sim.graph.action.endpoint import ActionEndpoint
 from ar4sim.graph.action.goal_status import (
     CancelResponse,
     CancelReturnCode,
@@ -162,7 +163,7 @@ class ServerGoalHandle:
         self._server._answer_result(responder, self)
 
 
-class ActionServer:
+class ActionServer(ActionEndpoint):
     """Serves one action: goals, feedback, cancel, results and status."""
 
     def __init__(
@@ -180,14 +181,7 @@ class ActionServer:
         cancel_callback: Callable[[ServerGoalHandle], CancelResponse] = default_cancel_callback,
         result_timeout: float = DEFAULT_RESULT_TIMEOUT_S,
     ) -> None:
-        from ar4sim.graph.node import _type_name
-
-        node._check_alive()
-        self.node = node
-        self.action_type = _type_name(action_type)
-        self._store = node.context.store
-        self._desc = self._store.action(self.action_type)
-        self.action_name = node.resolve_topic_name(action_name)
+        super().__init__(node, action_type, action_name)
         self.execute_callback = execute_callback
         self.goal_callback = goal_callback
         self.handle_accepted_callback = handle_accepted_callback
