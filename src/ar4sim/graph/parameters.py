@@ -765,6 +765,19 @@ def parameter_from_msg(msg: Any) -> Parameter:
     return parameter_from_fields(str(msg.name), msg.value)
 
 
+def _range_msgs(
+    store: MessageFactory, msg_type: str, bounds: IntegerRange | FloatingPointRange | None
+) -> list[Any]:
+    """Return `bounds` as the zero- or one-element list a ParameterDescriptor holds."""
+    if bounds is None:
+        return []
+    return [
+        store.new(
+            msg_type, from_value=bounds.from_value, to_value=bounds.to_value, step=bounds.step
+        )
+    ]
+
+
 def descriptor_to_msg(store: MessageFactory, descriptor: ParameterDescriptor) -> Any:
     """Return ``descriptor`` as an rcl_interfaces/msg/ParameterDescriptor."""
     fp = descriptor.floating_point_range
@@ -778,26 +791,8 @@ def descriptor_to_msg(store: MessageFactory, descriptor: ParameterDescriptor) ->
         additional_constraints=descriptor.additional_constraints,
         read_only=descriptor.read_only,
         dynamic_typing=descriptor.dynamic_typing,
-        floating_point_range=[]
-        if fp is None
-        else [
-            store.new(
-                "rcl_interfaces/msg/FloatingPointRange",
-                from_value=fp.from_value,
-                to_value=fp.to_value,
-                step=fp.step,
-            )
-        ],
-        integer_range=[]
-        if ir is None
-        else [
-            store.new(
-                "rcl_interfaces/msg/IntegerRange",
-                from_value=ir.from_value,
-                to_value=ir.to_value,
-                step=ir.step,
-            )
-        ],
+        floating_point_range=_range_msgs(store, "rcl_interfaces/msg/FloatingPointRange", fp),
+        integer_range=_range_msgs(store, "rcl_interfaces/msg/IntegerRange", ir),
     )
 
 
