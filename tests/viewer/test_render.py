@@ -129,3 +129,17 @@ def test_video_frames_come_back_from_the_file(tmp_path: Path) -> None:
     next(reader)
     levels = [np.frombuffer(f, np.uint8).mean() for f in reader]
     assert levels == sorted(levels) and levels[-1] - levels[0] > 150
+
+
+def test_the_world_files_background_fills_what_no_geom_covers() -> None:
+    from ar4sim.sim.sdf import parse_world
+
+    world = parse_world(
+        "<sdf version='1.6'><world name='w'><scene><background>0.2 0.4 0.6 1</background>"
+        "</scene></world></sdf>",
+        source="inline.world",
+    )
+    model = world.spec.compile()
+    with OffscreenRenderer(model, 64, 48) as renderer:
+        image = renderer.render(mujoco.MjData(model))
+    assert np.allclose(image[24, 32], [51, 102, 153], atol=2)

@@ -280,6 +280,19 @@ class _Loader:
         if scene is not None and scene.find("background") is not None:
             bg = self.rgba(scene.find("background"))  # type: ignore[arg-type]
             world.background_rgba = (bg[0], bg[1], bg[2], bg[3])
+        # MuJoCo draws what no geom covers from the skybox: a flat one in the scene's colour.
+        import mujoco
+
+        rgb = list(world.background_rgba[:3])
+        world.spec.add_texture(
+            name="sdf_background",
+            type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+            builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT,
+            rgb1=rgb,
+            rgb2=rgb,
+            width=8,
+            height=8,
+        )
         names: set[str] = set()
         for child in world_el:
             if child.tag in ("physics", "gravity", "scene"):
