@@ -68,12 +68,12 @@ class CommandInterface(Handle):
     __slots__ = ()
 
 
-class LoanedStateInterface:
-    """A controller's read-only view of a state interface."""
+class _LoanedInterface:
+    """What a controller sees of an interface it holds: its names and its value."""
 
     __slots__ = ("_handle",)
 
-    def __init__(self, handle: StateInterface) -> None:
+    def __init__(self, handle: Handle) -> None:
         self._handle = handle
 
     @property
@@ -92,37 +92,27 @@ class LoanedStateInterface:
         return self._handle.interface_name
 
     def get_value(self) -> float:
-        """Return the measured value."""
+        """Return the interface's value: measured for a state, last commanded for a command."""
         # The handle's slot directly: controllers read every interface every cycle.
         return self._handle._value
 
 
-class LoanedCommandInterface:
+class LoanedStateInterface(_LoanedInterface):
+    """A controller's read-only view of a state interface."""
+
+    __slots__ = ()
+
+    def __init__(self, handle: StateInterface) -> None:
+        super().__init__(handle)
+
+
+class LoanedCommandInterface(_LoanedInterface):
     """A controller's exclusive handle on a command interface."""
 
-    __slots__ = ("_handle",)
+    __slots__ = ()
 
     def __init__(self, handle: CommandInterface) -> None:
-        self._handle = handle
-
-    @property
-    def name(self) -> str:
-        """Return the full interface name."""
-        return self._handle.name
-
-    @property
-    def prefix_name(self) -> str:
-        """Return the joint name in front of the slash."""
-        return self._handle.prefix_name
-
-    @property
-    def interface_name(self) -> str:
-        """Return the interface name after the slash (`position` …)."""
-        return self._handle.interface_name
-
-    def get_value(self) -> float:
-        """Return the last commanded value."""
-        return self._handle._value
+        super().__init__(handle)
 
     def set_value(self, value: float) -> None:
         """Command `value`."""
