@@ -60,8 +60,10 @@ def test_the_viewer_binds_to_loopback_and_says_where(page: Page) -> None:
 
 def test_the_page_shows_two_yellow_arms_apart(page: Page) -> None:
     # The first test to draw waits for a cold browser: software WebGL compiles its shaders and
-    # viser fades new shapes in before the arms are drawn whole.
-    blobs = scene_blobs(page.browser, until=lambda b: len(b) == 2, timeout_s=45.0)
+    # viser fades new shapes in, so the arms are measured once the picture has settled.
+    scene_blobs(page.browser, until=lambda b: len(b) == 2, timeout_s=45.0)
+    settled_picture(page.browser)
+    blobs = scene_blobs(page.browser)
     assert len(blobs) == 2, blobs
     left, right = blobs
     # Drawn apart: a clear gap of background between them, each a substantial picture.

@@ -107,9 +107,16 @@ class ArmPanel:
         return next((j for j in self.visuals.joints if j.kind == "prismatic"), None)
 
     # -- user input (viser's threads) ------------------------------------------------------------
-    def _on_slider(self, _event: Any) -> None:
+    def _on_slider(self, event: Any) -> None:
         if self._syncing:
             return
+        # A page may echo back a value the viewer set while following the joint states, after
+        # the follow has ended: an update that only repeats where the joint is commands nothing.
+        for name, slider in self.sliders.items():
+            if slider is event.target:
+                current = self.robot.joint_positions.get(name)
+                if current is not None and abs(float(slider.value) - current) < 1e-3:
+                    return
         with self._lock:
             self._touched = True
             self._dirty = True
