@@ -1,11 +1,13 @@
 """Start-up time of the dual-arm system, as a user meets it.
 
-From starting `ar4sim launch annin_ar4_multi_arm gazebo.launch.py` (a new process) until both
-controller managers list joint_state_broadcaster, joint_trajectory_controller and
-gripper_controller as active AND the first /left/joint_states message has arrived. The bench
-watches from a graph node of its own (opened before the launch, on a free loopback port and a
-random domain, as a second terminal would be), polling each manager's list_controllers service
-every 20 ms. Runs 5 times; prints one JSON line: ready_s (median), runs_s, goal_s (2.0).
+From starting `ar4sim launch annin_ar4_multi_arm gazebo.launch.py` (a new process) until it prints
+its `ready:` line, which it does once every setup task (spawners, spawns) has ended. Beside it, as
+a check that the line tells the truth, the time until a second terminal sees both controller
+managers list joint_state_broadcaster, joint_trajectory_controller and gripper_controller as
+active AND the first /left/joint_states message: the bench watches from a graph node of its own
+(opened before the launch, on a free loopback port and a random domain), polling each manager's
+list_controllers service every 20 ms. Runs 5 times; prints one JSON line: ready_s (median, to the
+line), runs_s, observed_s (median, the second terminal's view), goal_s (2.0).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -105,15 +108,36 @@ def stop(proc: subprocess.Popen[bytes]) -> None:
         proc.wait(5)
 
 
-def one_run(node: Any, executor: Any) -> float:
-    """Start the launch, return the seconds until it is ready, then stop it with Ctrl-C."""
+def watch_ready_line(proc: subprocess.Popen[bytes]) -> list[float]:
+    """Read the launch's output in a thread; the list gets the time its `ready:` line came."""
+    seen: list[float] = []
+
+    def read() -> None:
+        assert proc.stdout is not None
+        for line in proc.stdout:
+            if not seen and b"[launch]: ready:" in line:
+                seen.append(time.perf_counter())
+
+    threading.Thread(target=read, daemon=True).start()
+    return seen
+
+
+def one_run(node: Any, executor: Any) -> tuple[float, float]:
+    """Start the launch; return seconds to its ready line and to what a peer sees; Ctrl-C it."""
     start = time.perf_counter()
     proc = subprocess.Popen(
         [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
-        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
     )
     try:
-        return wait_until_ready(node, executor, proc, NAMESPACES, first_states_of="/left") - start
+        line_at = watch_ready_line(proc)
+        observed = wait_until_ready(node, executor, proc, NAMESPACES, first_states_of="/left")
+        deadline = time.perf_counter() + TIMEOUT_S
+        while not line_at and time.perf_counter() < deadline and proc.poll() is None:
+            time.sleep(0.01)
+        if not line_at:
+            raise NotReadyError(len(NAMESPACES), len(NAMESPACES), TIMEOUT_S, proc.poll())
+        return line_at[0] - start, observed - start
     finally:
         stop(proc)
 
@@ -129,13 +153,14 @@ def main() -> None:
         node = Node(context, "startup_bench")
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        runs = [one_run(node, executor) for _ in range(RUNS)]
+        runs, observed = zip(*(one_run(node, executor) for _ in range(RUNS)), strict=True)
         executor.shutdown()
     finally:
         context.close()
         logs.cleanup()
     print(json.dumps({"ready_s": round(statistics.median(runs), 3),
-                      "runs_s": [round(r, 3) for r in runs], "goal_s": GOAL_S}))
+                      "runs_s": [round(r, 3) for r in runs],
+                      "observed_s": round(statistics.median(observed), 3), "goal_s": GOAL_S}))
 
 
 if __name__ == "__main__":

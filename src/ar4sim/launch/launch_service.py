@@ -3,9 +3,11 @@
 One run: the included descriptions are visited depth-first, each `visit` returning what to
 visit next. Events (a process started, wrote a line, exited; a shutdown) are answered by the
 registered handlers, whose answers are visited the same way. Once nothing waits to start and no
-event is pending, the service prints one line containing `ready`. With nothing left running it
-shuts down as idle; SIGINT or SIGTERM ask for an orderly shutdown. `run()` returns the exit code:
-0 for idle or a signal, 1 for an error or any other shutdown.
+event is pending, the service says how many started; once, besides, every setup task (a spawner, a
+spawn into the world) has ended, it prints one line beginning `ready:`: from then on another
+terminal can use what the launch brought up (both arms' controllers are active). With nothing
+left running it shuts down as idle; SIGINT or SIGTERM ask for an orderly shutdown. `run()`
+returns the exit code: 0 for idle or a signal, 1 for an error or any other shutdown.
 """
 
 from __future__ import annotations
@@ -57,6 +59,7 @@ class LaunchService:
         self._futures: list[asyncio.Future[None]] = []
         self._shutdown: Shutdown | None = None
         self._failed = False
+        self._started_announced = False
         self._ready_announced = False
         self._signals = 0
         self._started_at = time.monotonic()
@@ -194,11 +197,26 @@ class LaunchService:
             return
         if runtime.unstarted > 0:
             return
-        self._ready_announced = True
         elapsed = time.monotonic() - self._started_at
         failed = runtime.failed_to_start
         note = f" ({failed} failed to start)" if failed else ""
-        runtime.logger.info(f"ready: {runtime.started} started in {elapsed:.2f} s{note}")
+        if not self._started_announced:
+            self._started_announced = True
+            waiting = runtime.tasks_running
+            plural = "s" if waiting != 1 else ""
+            tail = f"; waiting for {waiting} setup task{plural}" if waiting else ""
+            runtime.logger.info(f"{runtime.started} started in {elapsed:.2f} s{note}{tail}")
+        if runtime.tasks_running > 0:
+            return
+        self._ready_announced = True
+        tasks = runtime.tasks
+        summary = f"{runtime.started} started"
+        if tasks:
+            summary += f", {tasks} setup task{'s' if tasks != 1 else ''} done"
+        failed_tasks = runtime.tasks_failed
+        if failed_tasks:
+            note += f" ({len(failed_tasks)} failed: {', '.join(failed_tasks)})"
+        runtime.logger.info(f"ready: {summary} in {elapsed:.2f} s{note}")
 
     def _install_signal_handlers(self, loop: asyncio.AbstractEventLoop) -> list[int]:
         installed: list[int] = []

@@ -57,6 +57,8 @@ class Executable:
     named_args: tuple[str, ...] = ()
     """Names accepted as `<arg name=… value=…/>` children of an XML `<node>`."""
     description: str = ""
+    task: bool = False
+    """Runs to completion (a spawner, a spawn into the world): a launch is ready once it exits."""
 
     def load(self) -> Main:
         """Import and return the entry point."""

@@ -215,10 +215,19 @@ class ExecuteProcess(Action):
         runner_args = (cmd, cwd, env)
         self.__future = asyncio.get_running_loop().create_future()
         runtime.expect_start()
+        if self.is_setup_task():
+            runtime.expect_task()
         asyncio.get_running_loop().create_task(
             self._run(context, runner_args, output, respawn, number)
         )
         return None
+
+    def is_setup_task(self) -> bool:
+        """Return whether this run ends once its work is done, and the launch is ready after it.
+
+        A plain process cannot say; a node of a registered task (the spawner, `create`) can.
+        """
+        return False
 
     def _perform_env(self, context: LaunchContext) -> dict[str, str]:
         if self.__env is not None:
@@ -269,6 +278,7 @@ class ExecuteProcess(Action):
 
         first = True
         retries = 0
+        task = self.is_setup_task()
         try:
             while True:
                 try:
@@ -280,6 +290,8 @@ class ExecuteProcess(Action):
                     runtime.log("ERROR", name, f"failed to start: {exc}")
                     if first:
                         runtime.mark_started(ok=False)
+                        if task:
+                            runtime.mark_task_done(name, ok=False)
                     context.emit_event_sync(ProcessExited(returncode=1, **self._event_fields()))
                     return
                 self.process_details = {"cmd": cmd, "cwd": cwd, "env": env, "pid": runner.pid}
@@ -300,6 +312,10 @@ class ExecuteProcess(Action):
                         f"process has died [pid {runner.pid}, exit code {code}, "
                         f"cmd '{shlex.join(cmd)}'].",
                     )
+                if task and retries == 0:
+                    # Before the exit event, so that `ready` is judged with this task ended
+                    # and with whatever the event's handlers start in its place.
+                    runtime.mark_task_done(name, ok=code == 0)
                 context.emit_event_sync(ProcessExited(returncode=code, **self._event_fields()))
                 if not respawn or self.__stopping or context.is_shutdown:
                     return

@@ -3,7 +3,9 @@
 The LaunchService creates one LaunchRuntime per run and hangs it on the LaunchContext; actions
 reach it as `context.runtime`. It keeps the log folder and launch.log, numbers processes
 (`spawner-3`), owns the graph Context the embedded nodes share (created on first use, closed at
-the end) and counts the runs that have not yet started, so that the service can print `ready`.
+the end) and counts the runs that have not yet started, and the setup tasks (a spawner, a spawn
+into the world) that have not yet finished, so that the service can print `ready` when a second
+terminal can use what the launch brought up.
 """
 
 from __future__ import annotations
@@ -65,6 +67,9 @@ class LaunchRuntime:
         self._unstarted = 0
         self._started = 0
         self._failed = 0
+        self._tasks = 0
+        self._tasks_running = 0
+        self._tasks_failed: list[str] = []
         self._graph: Context | None = None
         self._shutdown_callbacks: list[Callable[[], None]] = []
         self._runners: list[Runner] = []
@@ -125,6 +130,34 @@ class LaunchRuntime:
     def started(self) -> int:
         """Return how many processes and nodes have started."""
         return self._started
+
+    def expect_task(self) -> None:
+        """Note that a setup task (a run that ends once its work is done) is about to start."""
+        with self._lock:
+            self._tasks += 1
+            self._tasks_running += 1
+
+    def mark_task_done(self, name: str, ok: bool) -> None:
+        """Note that setup task `name` has ended (its first run), successfully or not."""
+        with self._lock:
+            self._tasks_running -= 1
+            if not ok:
+                self._tasks_failed.append(name)
+
+    @property
+    def tasks(self) -> int:
+        """Return how many setup tasks this launch has started."""
+        return self._tasks
+
+    @property
+    def tasks_running(self) -> int:
+        """Return how many setup tasks have not ended yet."""
+        return self._tasks_running
+
+    @property
+    def tasks_failed(self) -> list[str]:
+        """Return the process names of the setup tasks that ended with an error."""
+        return list(self._tasks_failed)
 
     def track(self, runner: Runner) -> None:
         """Remember `runner`, so that `close()` can make sure nothing outlives the launch."""

@@ -318,6 +318,11 @@ class Node(ExecuteProcess):
         """Return the executable's name, as ros2 launch names node processes."""
         return getattr(self, "executable_name", None) or super().default_process_name(cmd)
 
+    def is_setup_task(self) -> bool:
+        """Return whether the executable is a registered task (it ends once its work is done)."""
+        entry = getattr(self, "_entry", None)
+        return bool(entry is not None and entry.task)
+
     def make_runner(
         self, context: LaunchContext, cmd: list[str], cwd: str | None, env: dict[str, str]
     ) -> Runner:

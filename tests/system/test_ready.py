@@ -1,0 +1,138 @@
+"""`ready` means ready: once the launch prints it, a second terminal can drive both arms at once.
+
+The launch runs 20 times as its own process. A graph node of the test's, opened before the first
+launch (as a terminal left open would be), waits only for the `ready:` line, then at once asks
+each controller manager for its controllers and sends the left arm a trajectory goal. Discovery
+of the new launch's endpoints is allowed a moment (`DISCOVERY_S`); a controller that is still
+inactive, a rejected goal or a failed one is a failure.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+from .rig import ARM_JOINTS, CONTROLLERS, FJT, NAMESPACES, REPO, graph_env
+
+RUNS = 20
+DISCOVERY_S = 3.0
+LEFT_FJT = "/left/joint_trajectory_controller/follow_joint_trajectory"
+
+
+@pytest.fixture(scope="module")
+def peer() -> Iterator[tuple[Any, Any, dict[str, str]]]:
+    """Return (node, executor, env): a node on a graph of its own, spun in a thread."""
+    from ar4sim.graph import Context, MultiThreadedExecutor, Node
+
+    env = graph_env()
+    context = Context(
+        int(env["ROS_DOMAIN_ID"]), router_endpoint=env["AR4SIM_ROUTER"]
+    )
+    node = Node(context, "ready_checker")
+    executor = MultiThreadedExecutor(num_threads=2)
+    executor.add_node(node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    try:
+        yield node, executor, env
+    finally:
+        executor.shutdown()
+        context.close()
+
+
+def _launch_until_ready(env: dict[str, str]) -> tuple[subprocess.Popen[str], list[str]]:
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
+        env=env, cwd=REPO, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT, text=True,
+    )
+    assert proc.stdout is not None
+    lines: list[str] = []
+    for line in proc.stdout:
+        lines.append(line)
+        if "[launch]: ready:" in line:
+            return proc, lines
+    proc.wait(10)
+    raise AssertionError("the launch ended without a ready line:\n" + "".join(lines))
+
+
+def _stop(proc: subprocess.Popen[str]) -> None:
+    import signal
+
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.communicate(timeout=15)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate(timeout=5)
+
+
+def _controller_states(node: Any, namespace: str) -> dict[str, str]:
+    client = node.create_client(
+        "controller_manager_msgs/srv/ListControllers",
+        f"{namespace}/controller_manager/list_controllers",
+    )
+    try:
+        assert client.wait_for_service(timeout_s=DISCOVERY_S), f"{namespace}: no list_controllers"
+        future = client.call_async(client.new_request())
+        assert future.wait(5.0), f"{namespace}: list_controllers did not answer"
+        return {c.name: c.state for c in future.result().controller}
+    finally:
+        node.destroy_client(client)
+
+
+def _left_goal(node: Any) -> tuple[bool, int]:
+    """Send a short goal to the left arm; return (accepted, the result's error_code)."""
+    from ar4sim.graph import ActionClient
+    from ar4sim.msgs.yaml import fill_message
+
+    client = ActionClient(node, FJT, LEFT_FJT)
+    try:
+        assert client.wait_for_server(timeout_s=DISCOVERY_S), "no trajectory action server"
+        goal = fill_message(node.context.store, f"{FJT}_Goal", {
+            "trajectory": {
+                "joint_names": ARM_JOINTS,
+                "points": [{"positions": [0.1] * 6, "time_from_start": {"nanosec": 300_000_000}}],
+            },
+        })
+        sent = client.send_goal_async(goal)
+        assert sent.wait(5.0), "the goal got no answer"
+        handle = sent.result()
+        if not handle.accepted:
+            return False, 0
+        response = handle.get_result(10.0)
+        return True, int(response.result.error_code)
+    finally:
+        client.destroy()
+
+
+def test_ready_line_comes_only_once_both_arms_can_be_driven(
+    peer: tuple[Any, Any, dict[str, str]],
+) -> None:
+    node, _executor, env = peer
+    failures: list[str] = []
+    for run in range(RUNS):
+        proc, lines = _launch_until_ready(env)
+        try:
+            ready_at = time.monotonic()
+            states = {ns: _controller_states(node, ns) for ns in NAMESPACES}
+            accepted, code = _left_goal(node)
+            for ns, by_name in states.items():
+                if by_name != dict.fromkeys(CONTROLLERS, "active"):
+                    failures.append(f"run {run}: {ns} at ready: {by_name}")
+            if not accepted or code != 0:
+                failures.append(f"run {run}: goal accepted={accepted} error_code={code}")
+            # The line before `ready` says how many started and how many setup tasks remain.
+            assert any("started in" in line and "waiting for 8 setup tasks" in line
+                       for line in lines), "".join(lines)
+            assert "8 setup tasks done" in lines[-1], lines[-1]
+            assert time.monotonic() - ready_at < 15
+        finally:
+            _stop(proc)
+    assert not failures, "\n".join(failures)
