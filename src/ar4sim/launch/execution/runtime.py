@@ -3,9 +3,10 @@
 The LaunchService creates one LaunchRuntime per run and hangs it on the LaunchContext; actions
 reach it as `context.runtime`. It keeps the log folder and launch.log, numbers processes
 (`spawner-3`), owns the graph Context the embedded nodes share (created on first use, closed at
-the end) and counts the runs that have not yet started, and the setup tasks (a spawner, a spawn
-into the world) that have not yet finished, so that the service can print `ready` when a second
-terminal can use what the launch brought up.
+the end) and the scratch folder its temporary files go to (removed at the end). It counts the
+runs that have not yet started and the setup tasks (a spawner, a spawn into the world) that have
+not yet ended, so that the service can print `ready` when a second terminal can use what the
+launch brought up.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import TYPE_CHECKING, TextIO
 
 from ar4sim.launch.execution.launch_logger import LaunchLogger
 from ar4sim.launch.execution.log_dir import create_run_log_dir
+from ar4sim.launch.execution.scratch_dir import ScratchDir
 from ar4sim.launch.execution.thread_output import ThreadRoutedStream
 
 if TYPE_CHECKING:
@@ -73,6 +75,8 @@ class LaunchRuntime:
         self._graph: Context | None = None
         self._shutdown_callbacks: list[Callable[[], None]] = []
         self._runners: list[Runner] = []
+        self.scratch = ScratchDir()
+        """Where this run's temporary files go (`tempfile`'s default while it runs)."""
         self.stdout_router = ThreadRoutedStream(sys.stdout)
         self.stderr_router = ThreadRoutedStream(sys.stderr)
 
@@ -196,4 +200,5 @@ class LaunchRuntime:
                 graph.close()
             except Exception as exc:  # the launch is ending either way; say why and go on
                 self.logger.warning(f"closing the node graph failed: {exc}")
+        self.scratch.close()
         self.logger.close()

@@ -81,13 +81,22 @@ def write_params_file(node_key: str, params: Mapping[str, Any]) -> str:
     """Write `{node_key: {ros__parameters: params}}` to a new temporary file; return its path."""
     import yaml
 
+    return write_temporary_params(
+        yaml.safe_dump({node_key: {"ros__parameters": dict(params)}}, default_flow_style=False)
+    )
+
+
+def write_temporary_params(text: str) -> str:
+    """Write parameters YAML `text` to a new `launch_params_*.yaml`; return its path.
+
+    The file lives as long as the launch: in a launch, `tempfile`'s folder is the run's scratch
+    folder, removed when the run ends.
+    """
     handle = tempfile.NamedTemporaryFile(
         "w", prefix="launch_params_", suffix=".yaml", delete=False, encoding="utf-8"
     )
     with handle:
-        yaml.safe_dump(
-            {node_key: {"ros__parameters": dict(params)}}, handle, default_flow_style=False
-        )
+        handle.write(text)
     return handle.name
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.launch.errors import LaunchError
@@ -48,6 +47,7 @@ class ParameterFile:
     def evaluate(self, context: LaunchContext) -> str:
         """Return the path a node should read (a substituted copy when `allow_substs`)."""
         from ar4sim.launch.frontend.parser import Parser
+        from ar4sim.launch.launch_ros.parameters import write_temporary_params
 
         path = perform_substitutions(context, self.__path)
         allow = perform_substitutions(context, self.__allow).lower() in ("true", "1")
@@ -59,9 +59,4 @@ class ParameterFile:
         except OSError as exc:
             raise LaunchError(f"cannot read parameters file {path}: {exc}") from exc
         evaluated = perform_substitutions(context, Parser().parse_substitution(text, path))
-        out = tempfile.NamedTemporaryFile(
-            "w", prefix="launch_params_", suffix=".yaml", delete=False, encoding="utf-8"
-        )
-        with out:
-            out.write(evaluated)
-        return out.name
+        return write_temporary_params(evaluated)
