@@ -38,7 +38,7 @@ class ScratchDir:
 
 def remove_orphans(base: Path) -> list[Path]:
     """Remove the scratch folders in `base` whose launch process no longer runs; return them."""
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(base.iterdir())
     except OSError:
