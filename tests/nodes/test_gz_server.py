@@ -109,3 +109,40 @@ def test_parameter_bridge_runs_for_the_seeds_spec_and_refuses_bad_ones(
     run.shutdown.set()
     thread.join(timeout=5)
     assert codes == [0]
+
+
+def test_a_second_world_on_the_domain_is_warned_about_at_once(
+    context: Context, caplog: pytest.LogCaptureFixture
+) -> None:
+    from ar4sim.viewer.remote_world import world_names
+
+    caplog.set_level("WARNING")
+    first = RunContext(argv=["-r"], graph=context)
+    codes: list[int] = []
+    threads = [_thread(gz_server.main, first, codes)]
+    second_context = Context()
+    second = RunContext(argv=["-r"], graph=second_context)
+    try:
+        deadline = time.monotonic() + 20
+        while world_names(context) != ["empty"]:
+            assert time.monotonic() < deadline, "the first world never served its scene"
+            time.sleep(0.05)
+        assert not [r for r in caplog.records if "already running" in r.getMessage()]
+        started = time.monotonic()
+        threads.append(_thread(gz_server.main, second, codes))
+        while not [r for r in caplog.records if "already running" in r.getMessage()]:
+            assert time.monotonic() - started < 5, "no warning about the first world"
+            time.sleep(0.02)
+        message = next(
+            r.getMessage() for r in caplog.records if "already running" in r.getMessage()
+        )
+        domain = context.domain_id
+        assert f"ROS_DOMAIN_ID={domain}: empty (this one's name too" in message, message
+        assert "Stop the first" in message and "ROS_DOMAIN_ID=" in message.split("e.g.")[1]
+    finally:
+        first.shutdown.set()
+        second.shutdown.set()
+        for thread in threads:
+            thread.join(20)
+        second_context.close()
+    assert codes == [0, 0]

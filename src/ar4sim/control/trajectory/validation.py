@@ -83,7 +83,9 @@ def validate_trajectory(
         for fname, values in (*fields.items(), ("effort", p.effort)):
             bad = [k for k, v in enumerate(values) if not math.isfinite(v)]
             if bad:
-                return f"point {i}: {fname} of {names[bad[0]]} is {values[bad[0]]}, not finite"
+                verb = "is" if fname == "effort" else "are"
+                value = "NaN" if math.isnan(values[bad[0]]) else values[bad[0]]
+                return f"point {i}: {fname} of {names[bad[0]]} {verb} {value}, not finite"
         if not math.isfinite(p.time_from_start_s) or p.time_from_start_s < 0.0:
             return f"point {i}: time_from_start {p.time_from_start_s} must be finite and ≥ 0"
         for k, pos in enumerate(p.positions):

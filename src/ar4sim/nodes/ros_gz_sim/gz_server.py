@@ -22,6 +22,9 @@ if TYPE_CHECKING:
     from ar4sim.sim.ros2_control_plugin import PluginConfig
 
 _LOG = logging.getLogger("ar4sim.gz_server")
+# What concerns the graph rather than Gazebo (another world on the domain) is said whatever -v is.
+_GRAPH_LOG = logging.getLogger("ar4sim.gz_server.graph")
+_GRAPH_LOG.setLevel(logging.WARNING)
 # Gazebo's own empty world, for a server started without a world file.
 EMPTY_WORLD = """<?xml version="1.0"?>
 <sdf version="1.6"><world name="empty">
@@ -115,6 +118,10 @@ def main(run: RunContext) -> int:
         _LOG.error(str(exc))
         return 2 if isinstance(exc, GzArgsError) else 1
     _LOG.setLevel(_VERBOSITY[options.verbosity])
+    warning = second_world_warning(run.graph, world.name)
+    if warning:
+        _GRAPH_LOG.warning(warning)
+
     def make_manager(urdf: str, config: PluginConfig, parameters: dict[str, object],
                      hardware: dict[str, HardwareFactory]) -> Any:
         return _manager_node(run, urdf, config, parameters, hardware)
@@ -146,6 +153,27 @@ def main(run: RunContext) -> int:
             robot.owner.shutdown()
         executor.shutdown()
     return 0
+
+
+def second_world_warning(graph: Any, name: str) -> str | None:
+    """Return what to tell a user who starts a world where one already runs, else None.
+
+    Two worlds on one domain both publish /clock, and the second system's nodes (`/left/…`)
+    answer beside the first's, so what a terminal sees is a mix of both.
+    """
+    from ar4sim.viewer.remote_world import world_names
+
+    running = world_names(graph)
+    if not running:
+        return None
+    domain = graph.domain_id
+    same = " (this one's name too: its services would be answered twice)" if name in running else ""
+    return (
+        f"a world is already running on ROS_DOMAIN_ID={domain}: {', '.join(running)}{same}. "
+        "Both would publish /clock and a second system's nodes would answer beside the first's. "
+        f"Stop the first, or start this one on a domain of its own, e.g. "
+        f"`ROS_DOMAIN_ID={domain + 1 if domain < 232 else 1} ar4sim launch …`"
+    )
 
 
 def _manager_node(
