@@ -4,7 +4,8 @@ The launch runs 20 times as its own process. A graph node of the test's, opened 
 launch (as a terminal left open would be), waits only for the `ready:` line, then at once asks
 each controller manager for its controllers and sends the left arm a trajectory goal. Discovery
 of the new launch's endpoints is allowed a moment (`DISCOVERY_S`); a controller that is still
-inactive, a rejected goal or a failed one is a failure.
+inactive, a rejected goal or a failed one is a failure; so is a listing in another order than
+the launch file starts the spawners in.
 """
 
 from __future__ import annotations
@@ -126,6 +127,9 @@ def test_ready_line_comes_only_once_both_arms_can_be_driven(
             for ns, by_name in states.items():
                 if by_name != dict.fromkeys(CONTROLLERS, "active"):
                     failures.append(f"run {run}: {ns} at ready: {by_name}")
+                # Listed in load order, and the spawners load in the order the launch starts them.
+                if list(by_name) != list(CONTROLLERS):
+                    failures.append(f"run {run}: {ns} lists {list(by_name)}")
             if not accepted or code != 0:
                 failures.append(f"run {run}: goal accepted={accepted} error_code={code}")
             # The line before `ready` says how many started and how many setup tasks remain.

@@ -21,7 +21,7 @@ BUILTIN: tuple[Executable, ...] = (
     Executable("controller_manager", "spawner", "ar4sim.nodes.controller_manager.spawner:main",
                named_args=("controller_name", "controller_manager", "params_file"),
                description="load, configure and activate controllers on a controller manager",
-               task=True),
+               task=True, prepare="ar4sim.nodes.controller_manager.spawner:prepare"),
     Executable("controller_manager", "ros2_control_node",
                "ar4sim.nodes.controller_manager.ros2_control_node:main",
                description="a controller manager driven by the wall clock"),

@@ -12,7 +12,7 @@ import importlib
 import threading
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from ar4sim.graph import Context
@@ -41,6 +41,8 @@ class RunContext:
     shutdown: threading.Event = field(default_factory=threading.Event)
     named_args: dict[str, str] = field(default_factory=dict)
     ready: threading.Event = field(default_factory=threading.Event)
+    prepared: Any = None
+    """What the executable's `prepare` hook left for its main (None without one)."""
 
 
 Main = Callable[[RunContext], int]
@@ -59,13 +61,25 @@ class Executable:
     description: str = ""
     task: bool = False
     """Runs to completion (a spawner, a spawn into the world): a launch is ready once it exits."""
+    prepare: str = ""
+    """Optional "module:function" called with the RunContext by whoever starts the run, in the
+    order runs are started, before main runs in its thread (spawners take their turn here)."""
 
     def load(self) -> Main:
         """Import and return the entry point."""
-        module_name, _, func_name = self.target.partition(":")
-        module = importlib.import_module(module_name)
-        func: Main = getattr(module, func_name)
-        return func
+        return _load(self.target)
+
+    def prepare_run(self, run: RunContext) -> None:
+        """Call the `prepare` hook with `run`, where there is one."""
+        if self.prepare:
+            _load(self.prepare)(run)
+
+
+def _load(target: str) -> Main:
+    module_name, _, func_name = target.partition(":")
+    module = importlib.import_module(module_name)
+    func: Main = getattr(module, func_name)
+    return func
 
 
 class ExecutableRegistry:

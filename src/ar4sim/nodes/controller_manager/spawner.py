@@ -15,6 +15,7 @@ import time
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
+from ar4sim.nodes.controller_manager.load_turns import LoadTurns, turns_for
 from ar4sim.nodes.controller_manager.service_names import (
     DEFAULT_MANAGER_NAME,
     SERVICES,
@@ -120,7 +121,9 @@ def controller_sections(path: str, controller_fqn: str) -> dict[str, Any] | None
 class Spawner:
     """One spawner run against one manager."""
 
-    def __init__(self, node: Any, args: argparse.Namespace, run: RunContext) -> None:
+    def __init__(
+        self, node: Any, args: argparse.Namespace, run: RunContext, turn: tuple[LoadTurns, int]
+    ) -> None:
         self.node = node
         self.args = args
         self.run = run
@@ -129,6 +132,11 @@ class Spawner:
         namespace = args.namespace or node.get_namespace()
         self.manager = resolve_manager_name(args.controller_manager, namespace)
         self._clients: dict[str, Any] = {}
+        self._turns, self._ticket = turn
+
+    def release_turn(self) -> None:
+        """Let the next spawner of this manager load (done after loading, and on every exit)."""
+        self._turns.release(self._ticket)
 
     def _client(self, service: str, srv_type: str) -> Any:
         if service not in self._clients:
@@ -154,11 +162,16 @@ class Spawner:
                 next_log = now + _WAIT_LOG_PERIOD_S
         raise SpawnerError("stopped while waiting for the controller manager")
 
-    def call(self, service: str, **fields: Any) -> Any:
-        """Call manager service `service` with request `fields`; return the response."""
+    def call(self, service: str, wait_only: bool = False, **fields: Any) -> Any:
+        """Call manager service `service` with request `fields`; return the response.
+
+        With `wait_only`, return None once the service is there, calling nothing.
+        """
         srv_type = SERVICES[service] if service in SERVICES else SET_PARAMETERS[1]
         client = self._client(service, srv_type)
         self._wait(client, service)
+        if wait_only:
+            return None
         from ar4sim.graph import ServiceCallError, ServiceTimeoutError
 
         request = client.new_request(**fields)
@@ -238,8 +251,13 @@ class Spawner:
     def spawn(self) -> None:
         """Do the whole run."""
         names = list(self.args.controller_names)
-        for name in names:
+        self.call("load_controller", wait_only=True)
+        if not self._turns.wait_turn(self._ticket, self.run.shutdown):
+            raise SpawnerError("stopped while waiting for the spawners started before this one")
+        for index, name in enumerate(names):
             self.load(name)
+            if index == len(names) - 1:
+                self.release_turn()
             if self.args.load_only:
                 continue
             state = self.loaded().get(name, "")
@@ -281,9 +299,14 @@ def main(run: RunContext) -> int:
     except SpawnerError as exc:
         print(str(exc))
         return EXIT_FAILURE
-    node = Node(run.graph, f"spawner_{args.controller_names[0]}", cli_args=run.argv)
+    turns, ticket = run.prepared if run.prepared is not None else _take_turn(args, run)
     try:
-        spawner = Spawner(node, args, run)
+        node = Node(run.graph, f"spawner_{args.controller_names[0]}", cli_args=run.argv)
+    except BaseException:
+        turns.release(ticket)
+        raise
+    try:
+        spawner = Spawner(node, args, run, (turns, ticket))
         spawner.spawn()
         if args.unload_on_kill:
             spawner.unload_on_kill()
@@ -292,4 +315,32 @@ def main(run: RunContext) -> int:
         node.get_logger().error(str(exc))
         return EXIT_FAILURE
     finally:
+        turns.release(ticket)
         node.destroy_node()
+
+
+def prepare(run: RunContext) -> None:
+    """Take this spawner's turn to load, in the order the launch starts its spawners.
+
+    Called in the launch's thread before main's thread starts: threads started one after
+    another reach main in any order, the launch's calls here come in its own order.
+    """
+    try:
+        args = parse_arguments(run.argv, run.named_args)
+    except SpawnerError:
+        return  # main says what is wrong
+    run.prepared = _take_turn(args, run)
+
+
+def _take_turn(args: argparse.Namespace, run: RunContext) -> tuple[LoadTurns, int]:
+    manager = resolve_manager_name(args.controller_manager, _namespace(args, run.argv))
+    turns = turns_for(run.graph, manager)
+    return turns, turns.take_ticket()
+
+
+def _namespace(args: argparse.Namespace, argv: Sequence[str]) -> str:
+    """Return the namespace the spawner's node will have: `-n`, else the last `__ns:=`."""
+    if args.namespace:
+        return str(args.namespace)
+    remaps = [a.split(":=", 1)[1] for a in argv if a.startswith("__ns:=")]
+    return remaps[-1] if remaps else "/"

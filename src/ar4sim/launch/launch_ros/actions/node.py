@@ -343,6 +343,7 @@ class Node(ExecuteProcess):
             graph=runtime.graph(),
             named_args=dict(self.resolved_named_args),
         )
+        entry.prepare_run(run_context)
         return EmbeddedNode(
             main,
             run_context,
