@@ -3,6 +3,8 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# The web viewer's port for `make run` (`make run VIEWER_PORT=8090`); the next free one if taken.
+VIEWER_PORT ?= 8080
 
 .PHONY: venv system-deps test-deps run test lint typecheck pytest bench clean
 
@@ -35,9 +37,11 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[test]'
 	touch $(STAMP)
 
-# Both arms, the world, and the web viewer (its address is printed); the arms wave once.
+# Both arms, the world, and the web viewer on VIEWER_PORT (its address is printed); the arms
+# wave once.
 run: venv
-	$(BIN)/ar4sim launch annin_ar4_multi_arm viewer.launch.py demo_motion:=true
+	$(BIN)/ar4sim launch annin_ar4_multi_arm viewer.launch.py demo_motion:=true \
+	  viewer_port:=$(VIEWER_PORT)
 
 lint: venv
 	$(BIN)/ruff check src tests bench

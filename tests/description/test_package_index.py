@@ -15,9 +15,13 @@ from ament_index_python.packages import (
     get_packages_with_prefixes,
 )
 from ar4sim.description.xacro import run_xacro
+from ar4sim.nodes.catalog import default_registry
 from ar4sim.packages import index
 
-OWN = ("annin_ar4_description", "annin_ar4_driver", "annin_ar4_gazebo", "annin_ar4_moveit_config")
+SHIPPED_SHARE = index.builtin_prefix() / "share"
+MARKERS = SHIPPED_SHARE / "ament_index" / "resource_index" / "packages"
+SHARE_PACKAGES = {d.name for d in SHIPPED_SHARE.iterdir() if (d / "package.xml").is_file()}
+OWN = tuple(sorted(SHARE_PACKAGES | set(default_registry().packages())))
 
 
 def make_user_prefix(root: Path, name: str, files: dict[str, str]) -> Path:
@@ -30,6 +34,24 @@ def make_user_prefix(root: Path, name: str, files: dict[str, str]) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
     return root
+
+
+def test_the_shipped_share_folders_are_the_index() -> None:
+    markers = {m.name for m in MARKERS.iterdir() if m.is_file()}
+    unindexed = sorted(SHARE_PACKAGES - markers)
+    assert not unindexed, f"add an empty file {MARKERS.relative_to(SHIPPED_SHARE.parent)}/<name>"\
+        f" for {unindexed}"
+    assert not markers - SHARE_PACKAGES, "a marker without share/<name>/package.xml"
+    folders = {d.name for d in SHIPPED_SHARE.iterdir() if d.is_dir()} - {"ament_index"}
+    assert folders == SHARE_PACKAGES, "a share folder without package.xml"
+
+
+def test_every_package_with_executables_is_a_shipped_package() -> None:
+    missing = sorted(set(default_registry().packages()) - SHARE_PACKAGES)
+    assert not missing, (
+        f"nodes/catalog.py names {missing}: give each share/<name>/package.xml and an "
+        "ament_index marker, so that `ar4sim pkg` and ament_index_python find it"
+    )
 
 
 @pytest.mark.parametrize("name", OWN)

@@ -32,11 +32,26 @@ VERBS: tuple[str, ...] = (
 )
 
 
+def installed_version() -> str:
+    """Return the version of the installed `ar4sim` distribution, from its metadata."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("ar4sim")
+    except PackageNotFoundError:
+        # Run from a source tree that was never installed: there is no metadata to read.
+        return "(version unknown: not installed)"
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the top-level parser with every verb registered."""
     parser = argparse.ArgumentParser(
         prog="ar4sim",
         description="The dual-arm Annin AR4 ROS 2 system in MuJoCo, with the ros2 verbs.",
+    )
+    parser.add_argument(
+        "--version", action="version", version=f"ar4sim {installed_version()}",
+        help="print the version of ar4sim and exit",
     )
     sub = parser.add_subparsers(dest="verb", metavar="VERB")
     for verb in VERBS:

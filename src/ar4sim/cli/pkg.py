@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ar4sim.packages.index import (
     PackageNotFoundError,
@@ -11,6 +14,9 @@ from ar4sim.packages.index import (
     get_package_share_directory,
     get_packages_with_prefixes,
 )
+
+if TYPE_CHECKING:
+    from ar4sim.nodes.registry import ExecutableRegistry
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -31,7 +37,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     executables = verbs.add_parser("executables", help="output the executables of packages")
     executables.add_argument("package_name", nargs="?", help="only this package's executables")
     executables.add_argument(
-        "--full-path", action="store_true", help="output the entry point instead of the package"
+        "--full-path", action="store_true",
+        help="also output what runs: the entry point, or the installed file",
     )
     executables.set_defaults(func=_executables)
 
@@ -73,23 +80,33 @@ def _prefix(args: argparse.Namespace) -> int:
 def _executables(args: argparse.Namespace) -> int:
     from ar4sim.nodes.catalog import default_registry
 
-    registry = default_registry()
+    found = get_packages_with_prefixes()
     if args.package_name is not None:
         try:
-            get_package_prefix(args.package_name)
+            found = {args.package_name: get_package_prefix(args.package_name)}
         except PackageNotFoundError as exc:
-            if args.package_name not in registry.packages():
-                return _not_found(exc)
-        packages = [args.package_name]
-    else:
-        packages = registry.packages()
-    for package in packages:
-        for name in registry.executables(package):
-            if args.full_path:
-                print(f"{package} {name} {registry.get(package, name).target}")
-            else:
-                print(f"{package} {name}")
+            return _not_found(exc)
+    registry = default_registry()
+    for package, prefix in sorted(found.items()):
+        for name, target in _executables_of(registry, package, prefix):
+            print(f"{package} {name} {target}" if args.full_path else f"{package} {name}")
     return 0
+
+
+def _executables_of(
+    registry: ExecutableRegistry, package: str, prefix: Path
+) -> list[tuple[str, str]]:
+    """Return (name, entry point or file) of what `ar4sim run package NAME` runs, by name."""
+    found: dict[str, str] = {}
+    # `ar4sim run` tries an installed `lib/<package>/NAME` only where the registry has no NAME.
+    installed = prefix / "lib" / package
+    if installed.is_dir():
+        for path in installed.iterdir():
+            if path.is_file() and os.access(path, os.X_OK):
+                found[path.name] = str(path)
+    for name in registry.executables(package):
+        found[name] = registry.get(package, name).target
+    return sorted(found.items())
 
 
 def _xml(args: argparse.Namespace) -> int:

@@ -1,6 +1,8 @@
 """The executables ar4sim ships, each as (package, executable) → "module:function".
 
-Add one line per executable; `default_registry()` builds the lookup from this list.
+Add one line per executable; `default_registry()` builds the lookup from this list. A package new
+here also needs `share/<package>/package.xml` and its marker in `share/ament_index/`, so that
+`ar4sim pkg` and ament_index_python find it (the package index tests fail until it has them).
 """
 
 from __future__ import annotations
