@@ -226,9 +226,12 @@ def test_node_list_and_info(cli: Cli, peer: Background) -> None:
 
 
 def test_node_info_of_an_unknown_node(cli: Cli, peer: Background) -> None:
-    out = cli.run("node", "info", "/nobody", "--timeout", "0.3")
+    out = cli.run("node", "info", "/demo/cli_peeer", "--timeout", "0.3")
     assert out.returncode == 1
-    assert "unable to find node '/nobody'" in out.stderr and "/demo/cli_peer" in out.stderr
+    assert out.stderr == (
+        "error: unable to find node '/demo/cli_peeer' within 0.3 s; closest known:"
+        " /demo/cli_peer (`ar4sim node list` lists them)\n"
+    )
 
 
 def test_param_list_get_set_dump(cli: Cli, peer: Background) -> None:

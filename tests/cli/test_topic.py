@@ -112,9 +112,10 @@ def test_echo_ends_cleanly_on_ctrl_c(cli: Cli, talker: Background) -> None:
 
 
 def test_echo_times_out_on_a_topic_nobody_publishes(cli: Cli) -> None:
-    out = cli.run("topic", "echo", "/nobody", "--timeout", "0.5")
+    out = cli.run("topic", "echo", "/nobody", "std_msgs/msg/String", "--timeout", "0.5")
     assert out.returncode == 1
-    assert out.stderr == "error: no publisher on /nobody appeared within 0.5 s\n"
+    # A wait shorter than discovery ends before it would say what it waits for.
+    assert out.stderr == "error: no message on /nobody arrived within 0.5 s\n"
 
 
 def test_pub_once_waits_for_a_subscription_and_times_out(cli: Cli) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import difflib
 import functools
 import io
 import math
@@ -16,7 +17,7 @@ import os
 import re
 import sys
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, TextIO, TypeVar
 
 if TYPE_CHECKING:
@@ -33,6 +34,11 @@ DEFAULT_TRUNCATE_LENGTH = 128
 
 DEFAULT_SPIN_TIME_S = 0.5
 """How long a listing waits for discovery (ros2 without its daemon waits the same)."""
+
+DISCOVERY_WAIT_S = 4 * DEFAULT_SPIN_TIME_S
+"""How long discovery may take on a loaded machine (`discover`'s bound): a command that cannot
+go on without a name waits this long for it by default, and a longer wait says what it waits for
+once this has passed."""
 
 _POLL_S = 0.02
 
@@ -224,10 +230,17 @@ def nonnegative_int(text: str) -> int:
 
 
 def add_timeout_argument(
-    parser: argparse.ArgumentParser, what: str, default: float | None = None
+    parser: argparse.ArgumentParser,
+    what: str,
+    default: float | None = None,
+    shown: str | None = None,
 ) -> None:
-    """Add `--timeout S`: how long to wait for `what` before failing (None: forever)."""
-    shown = "wait forever" if default is None else f"default: {default:g}"
+    """Add `--timeout S`: how long to wait for `what` before failing (None: forever).
+
+    `shown` replaces the help's "(default: …)" where the command reads None its own way.
+    """
+    if shown is None:
+        shown = "wait forever" if default is None else f"default: {default:g}"
     parser.add_argument(
         "--timeout",
         metavar="S",
@@ -310,18 +323,106 @@ def cli_node(ctx: Context, role: str, name: str | None = None) -> Node:
     return Node(ctx, name or f"_ar4sim_{role}_{os.getpid()}", start_parameter_services=False)
 
 
+class WaitNotice:
+    """One stderr line saying what a command waits for, once the wait outlasts discovery.
+
+    Said only after `after_s`, so that a wait that discovery ends at once prints nothing; said
+    once, so that a long wait is not a stream of lines.
+    """
+
+    def __init__(
+        self,
+        text: str,
+        timeout_s: float | None = None,
+        after_s: float = DISCOVERY_WAIT_S,
+        note: str = "",
+    ) -> None:
+        bound = "" if timeout_s is None else f" (up to {timeout_s:g} s)"
+        self.text = f"{text}{bound}..." + (f" ({note})" if note else "")
+        self._due_s = time.monotonic() + after_s
+        self.said = False
+
+    def still_waiting(self) -> None:
+        """Print the line if it is due and was not printed yet."""
+        if not self.said and time.monotonic() >= self._due_s:
+            self.said = True
+            sys.stdout.flush()
+            print(self.text, file=sys.stderr, flush=True)
+
+
 def wait_until(
-    found: Callable[[], T | None], timeout_s: float | None, what: str, poll_s: float = _POLL_S
+    found: Callable[[], T | None],
+    timeout_s: float | None,
+    what: str,
+    poll_s: float = _POLL_S,
+    notice: str | None = None,
+    note: str = "",
 ) -> T:
-    """Return the first non-None `found()`; raise WaitTimeoutError naming `what` after timeout_s."""
+    """Return the first non-None `found()`; raise WaitTimeoutError naming `what` after timeout_s.
+
+    With `notice`, a wait that outlasts discovery says so once on stderr, with `note` after it
+    (see WaitNotice).
+    """
     deadline = None if timeout_s is None else time.monotonic() + timeout_s
+    waiting = None if notice is None else WaitNotice(notice, timeout_s, note=note)
     while True:
         value = found()
         if value is not None:
             return value
         if deadline is not None and time.monotonic() >= deadline:
             raise WaitTimeoutError(f"no {what} appeared within {float(timeout_s or 0.0)} s")
+        if waiting is not None:
+            waiting.still_waiting()
         time.sleep(poll_s)
+
+
+def wait_for_name(
+    found: Callable[[], T | None],
+    known: Callable[[], Iterable[str]],
+    kind: str,
+    name: str,
+    timeout_s: float | None,
+    hint: str,
+    unknown: str | None = None,
+) -> T:
+    """Return `found()` once the graph shows `kind` `name`; else raise CommandFailedError.
+
+    The error is `unknown` (default: "unknown <kind> '<name>'"), the known names closest to
+    `name`, and `hint` (which command lists them); a wait that outlasts discovery says once on
+    stderr what it waits for.
+    """
+    what = f"{kind} {name}"
+    # The graph is read when the Context opens: a typo's close matches are known at once.
+    note = closest_text(name, known())
+    try:
+        return wait_until(
+            found, timeout_s, what, notice=f"waiting for {what} to appear", note=note
+        )
+    except WaitTimeoutError:
+        text = unknown_name_text(unknown or f"unknown {kind} '{name}'", name, known(), hint)
+        raise CommandFailedError(text) from None
+
+
+def close_names(name: str, known: Iterable[str]) -> list[str]:
+    """Return the names of `known` closest to `name` (at most three), hidden ones only for one."""
+    candidates = [k for k in known if k != name and (is_hidden(name) or not is_hidden(k))]
+    return difflib.get_close_matches(name, candidates, n=3, cutoff=0.6)
+
+
+def closest_text(name: str, known: Iterable[str]) -> str:
+    """Return "closest known: a, b" for the names of `known` close to `name`, or ''.
+
+    '' too where `name` is itself known: a name the graph has is no typo.
+    """
+    known = list(known)
+    close = [] if name in known else close_names(name, known)
+    return f"closest known: {', '.join(close)}" if close else ""
+
+
+def unknown_name_text(unknown: str, name: str, known: Iterable[str], hint: str) -> str:
+    """Return the error line for a name the graph lacks: what, the closest known names, a hint."""
+    close = closest_text(name, known)
+    return f"{unknown}{'; ' + close if close else ''} ({hint})"
 
 
 def discover(ctx: Context, spin_time_s: float) -> None:

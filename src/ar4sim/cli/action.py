@@ -81,14 +81,14 @@ def _list(args: argparse.Namespace) -> int:
 def _type(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.action_name, "action")
     with _graph.open_context() as ctx:
-        try:
-            types = _graph.wait_until(
-                lambda: ctx.graph.actions().get(name), args.timeout, f"action {name}"
-            )
-        except WaitTimeoutError:
-            raise CommandFailedError(
-                f"unknown action '{name}' (`ar4sim action list` lists them)"
-            ) from None
+        types = _graph.wait_for_name(
+            lambda: ctx.graph.actions().get(name),
+            ctx.graph.actions,
+            "action",
+            name,
+            args.timeout,
+            "`ar4sim action list` lists them",
+        )
     for type_name in types:
         print_line(type_name)
     return EXIT_OK
@@ -135,13 +135,19 @@ def _send_goal(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
         from ar4sim.graph import ActionClient, GoalStatus, SingleThreadedExecutor
 
+        # Looked up before our own client is an action of that name.
+        close = _graph.closest_text(name, ctx.graph.actions())
         node = _graph.cli_node(ctx, "send_goal")
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         client = ActionClient(node, type_name, name)
         handle: ClientGoalHandle | None = None
         try:
-            print_line("Waiting for an action server to become available...")
+            # ros2's line, and where the name looks like a typo, what it may have meant.
+            print_line(
+                "Waiting for an action server to become available..."
+                + (f" ({close})" if close else "")
+            )
 
             def ready() -> bool | None:
                 # A server of another type would never answer: say so instead of waiting.

@@ -109,12 +109,16 @@ def _call(ctx: Context, args: argparse.Namespace, service: str, **fields: Any) -
     node = Node(ctx, "_ar4sim_control")
     try:
         client = node.create_client(srv_type, manager_service(manager, service))
-        if not client.wait_for_service(args.timeout):
-            raise WaitTimeoutError(
-                f"controller manager {manager} not found: no service "
-                f"{manager_service(manager, service)} within {args.timeout:g} s (is it running? "
-                "-c names it)"
-            )
+        _graph.wait_for_name(
+            lambda: True if client.service_is_ready() else None,
+            lambda: _managers(ctx),
+            "controller manager",
+            manager,
+            args.timeout,
+            "is it running? -c names it; `ar4sim node list` lists the nodes",
+            f"controller manager {manager} not found: no service "
+            f"{manager_service(manager, service)} within {args.timeout:g} s",
+        )
         try:
             return client.call(client.new_request(**fields), timeout_s=args.timeout)
         except ServiceTimeoutError as exc:
@@ -123,6 +127,17 @@ def _call(ctx: Context, args: argparse.Namespace, service: str, **fields: Any) -
             raise CommandFailedError(str(exc)) from exc
     finally:
         node.destroy_node()
+
+
+def _managers(ctx: Context) -> list[str]:
+    """Return the controller managers the graph shows: the nodes serving list_controllers."""
+    suffix = "/list_controllers"
+    return [
+        name.removesuffix(suffix)
+        for name in ctx.graph.services()
+        # Servers only: our own client has the name asked for.
+        if name.endswith(suffix) and ctx.graph.service_servers(name)
+    ]
 
 
 def _with_graph(args: argparse.Namespace, service: str, **fields: Any) -> Any:

@@ -70,18 +70,15 @@ def _actions(endpoints: list[Endpoint]) -> NamesAndTypes:
 
 def wait_for_node(ctx: Context, full_name: str, timeout_s: float | None) -> None:
     """Return once node `full_name` is in the graph; else raise CommandFailedError naming it."""
-    try:
-        _graph.wait_until(
-            lambda: True if full_name in node_names(ctx, include_hidden=True) else None,
-            timeout_s,
-            f"node {full_name}",
-        )
-    except _graph.WaitTimeoutError:
-        known = ", ".join(node_names(ctx, include_hidden=False)) or "none"
-        raise CommandFailedError(
-            f"unable to find node '{full_name}' within {float(timeout_s or 0.0)} s;"
-            f" nodes in the graph: {known}"
-        ) from None
+    _graph.wait_for_name(
+        lambda: True if full_name in node_names(ctx, include_hidden=True) else None,
+        lambda: node_names(ctx, include_hidden=True),
+        "node",
+        full_name,
+        timeout_s,
+        "`ar4sim node list` lists them",
+        f"unable to find node '{full_name}' within {float(timeout_s or 0.0)} s",
+    )
 
 
 def _list(args: argparse.Namespace) -> int:

@@ -177,11 +177,17 @@ class _ParameterClient:
         name = f"{self._target}/{service}"
         client = self._node.create_client(type_name, name)
         try:
-            if not client.wait_for_service(timeout_s=self._timeout_s):
-                raise _graph.WaitTimeoutError(
-                    f"no parameter service {name} appeared within {self._timeout_s} s"
-                    f" (is {self._target} a node with parameter services?)"
+            try:
+                _graph.wait_until(
+                    lambda: True if client.service_is_ready() else None,
+                    self._timeout_s,
+                    f"parameter service {name}",
+                    notice=f"waiting for the parameter service {name}",
                 )
+            except _graph.WaitTimeoutError as exc:
+                raise _graph.WaitTimeoutError(
+                    f"{exc} (is {self._target} a node with parameter services?)"
+                ) from None
             return call_service(client, request, self._timeout_s)
         finally:
             self._node.destroy_client(client)

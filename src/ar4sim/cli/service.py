@@ -97,19 +97,15 @@ def _find(args: argparse.Namespace) -> int:
 def _type(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.service_name, "service")
 
-    def types(ctx: Context) -> list[str] | None:
-        for service, service_types in ctx.graph.service_names_and_types():
-            if service == name:
-                return service_types
-        return None
-
     with _graph.open_context() as ctx:
-        try:
-            found = _graph.wait_until(lambda: types(ctx), args.timeout, f"service {name}")
-        except WaitTimeoutError:
-            raise CommandFailedError(
-                f"unknown service '{name}' (`ar4sim service list` lists them)"
-            ) from None
+        found = _graph.wait_for_name(
+            lambda: dict(ctx.graph.service_names_and_types()).get(name),
+            lambda: dict(ctx.graph.service_names_and_types()),
+            "service",
+            name,
+            args.timeout,
+            "`ar4sim service list` lists them",
+        )
     for type_name in found:
         print_line(type_name)
     return EXIT_OK
@@ -123,6 +119,8 @@ def _call(args: argparse.Namespace) -> int:
     request = _graph.fill(store, f"{type_name}_Request", values, "VALUES")
     period_s = None if args.rate is None else 1.0 / args.rate
     with _graph.open_context() as ctx:
+        # Looked up before our own client is a service of that name.
+        close = _graph.closest_text(name, dict(ctx.graph.service_names_and_types()))
         node = _graph.cli_node(ctx, "requester")
         try:
             client = node.create_client(type_name, name)
@@ -135,7 +133,10 @@ def _call(args: argparse.Namespace) -> int:
             # A fresh session needs a moment to discover the graph (ros2 asks its daemon).
             _graph.settle(min(_graph.DEFAULT_SPIN_TIME_S, args.timeout or 1e9), ready)
             if not ready():
-                print_line("waiting for service to become available...")
+                # ros2's line, and where the name looks like a typo, what it may have meant.
+                print_line(
+                    "waiting for service to become available..." + (f" ({close})" if close else "")
+                )
                 left = None if args.timeout is None else args.timeout - (time.monotonic() - started)
                 try:
                     _graph.wait_until(ready, left, f"server for {name}")

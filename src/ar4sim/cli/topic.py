@@ -272,18 +272,27 @@ def _find(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _wait_for_topic(ctx: Context, name: str, timeout_s: float | None) -> list[str]:
-    """Return the types of topic `name` once the graph shows it; fail if it does not in time."""
+_LIST_HINT = "`ar4sim topic list` lists them"
+_ECHO_HINT = _LIST_HINT + "; with the message type after the name, echo waits for a publisher"
 
-    def types() -> list[str] | None:
-        return ctx.graph.topics(include_actions=True).get(name)
 
-    try:
-        return _graph.wait_until(types, timeout_s, f"topic {name}")
-    except WaitTimeoutError:
-        raise CommandFailedError(
-            f"unknown topic '{name}' (`ar4sim topic list` lists them)"
-        ) from None
+def _wait_for_topic(
+    ctx: Context,
+    name: str,
+    timeout_s: float | None,
+    unknown: str | None = None,
+    hint: str = _LIST_HINT,
+) -> list[str]:
+    """Return the types of topic `name` once the graph shows it; fail, naming close ones, if not."""
+    return _graph.wait_for_name(
+        lambda: ctx.graph.topics(include_actions=True).get(name),
+        lambda: ctx.graph.topics(include_actions=True),
+        "topic",
+        name,
+        timeout_s,
+        hint,
+        unknown,
+    )
 
 
 def _info(args: argparse.Namespace) -> int:
@@ -342,16 +351,29 @@ def _type(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _topic_type(ctx: Context, name: str, given: str | None, timeout_s: float | None) -> str:
-    """Return the message type to use on `name`: the given one, else the one the graph shows."""
+def _topic_type(
+    ctx: Context, name: str, given: str | None, timeout_s: float | None, hint: str = _LIST_HINT
+) -> str:
+    """Return the message type to use on `name`: the given one, else the one the graph shows.
+
+    Without a type, a topic the graph does not show after `timeout_s` (None: the discovery
+    time) is an error, as ros2 cannot determine the type either; any endpoint's type will do,
+    so a topic that only has subscriptions is echoed once a publisher comes.
+    """
     store = _graph.message_store()
     if given is not None:
         type_name = _graph.resolve_type(store, given, "msg")
         _refuse_other_type(ctx, name, type_name)
         return type_name
-    types = _graph.wait_until(
-        lambda: _publisher_types(ctx, name), timeout_s, f"publisher on {name}"
+    types = _wait_for_topic(
+        ctx,
+        name,
+        _graph.DISCOVERY_WAIT_S if timeout_s is None else timeout_s,
+        f"cannot determine the type of topic '{name}': the graph has no such topic",
+        hint,
     )
+    # Where there are publishers, theirs is the type that arrives.
+    types = _publisher_types(ctx, name) or types
     if len(types) > 1:
         raise CommandFailedError(
             f"topic {name} carries more than one type ({', '.join(types)}); name the one to use"
@@ -403,8 +425,15 @@ def _echo(args: argparse.Namespace) -> int:
     with _graph.open_context() as ctx:
         from ar4sim.graph import SingleThreadedExecutor
 
-        type_name = _topic_type(ctx, name, args.message_type, args.timeout)
+        type_name = _topic_type(ctx, name, args.message_type, args.timeout, _ECHO_HINT)
         qos = _qos_from_args(args, ctx.graph.publishers(name))
+        # As ros2, a named type waits for a publisher however long it takes; it says so, and
+        # names the topics a typo may have meant (looked up before our own subscription is one).
+        no_publisher = _graph.WaitNotice(
+            f"waiting for a publisher of {name} [{type_name}]",
+            args.timeout,
+            note=_graph.closest_text(name, ctx.graph.topics(include_actions=True)),
+        )
         node = _graph.cli_node(ctx, "echo")
         printer = _EchoPrinter(path, args.field, render, keep, args.once)
         node.create_subscription(type_name, name, printer.on_message, qos)
@@ -420,6 +449,8 @@ def _echo(args: argparse.Namespace) -> int:
                 if not printer.count:
                     # Publishers are discovered while we wait: one of another type ends it.
                     _refuse_other_type(ctx, name, type_name)
+                    if not ctx.graph.publishers(name):
+                        no_publisher.still_waiting()
                 if args.timeout is not None and time.monotonic() - started >= args.timeout:
                     if printer.count:
                         break
@@ -650,16 +681,13 @@ def _hz(args: argparse.Namespace) -> int:
         from ar4sim.graph import SingleThreadedExecutor
         from ar4sim.graph.qos import qos_profile_sensor_data
 
+        type_name = _topic_type(ctx, name, None, args.timeout)
         if _publisher_types(ctx, name) is None:
             _graph.settle(
                 _graph.DEFAULT_SPIN_TIME_S, lambda: _publisher_types(ctx, name) is not None
             )
         if _publisher_types(ctx, name) is None:
             print_line(f"WARNING: topic [{name}] does not appear to be published yet")
-        left = (
-            None if args.timeout is None else max(0.0, args.timeout - (time.monotonic() - started))
-        )
-        type_name = _topic_type(ctx, name, None, left)
         meter = RateMeter(args.window_size)
         node = _graph.cli_node(ctx, "hz")
         node.create_subscription(
