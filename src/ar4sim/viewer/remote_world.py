@@ -38,7 +38,7 @@ def choose_world(context: Context, name: str | None, timeout_s: float) -> str:
                               + "); choose one with --world")
         if time.monotonic() >= deadline:
             running = ", ".join(names) or "none"
-            wanted = f"world '{name}'" if name else "a running world"
+            wanted = f"world '{name}'" if name else "running world"
             raise ViewerError(
                 f"found no {wanted} within {timeout_s:g} s (worlds offering /world/<name>/scene: "
                 f"{running}); start the system first, e.g. `ar4sim launch annin_ar4_multi_arm "
