@@ -46,3 +46,9 @@ def yellow_blobs(image: np.ndarray, min_gap: int = 20, min_pixels: int = 200) ->
         if column is not None:
             start = prev = column
     return blobs
+
+
+def blob_rows(image: np.ndarray, blob: Blob) -> tuple[int, int]:
+    """Return the first and last picture row holding yellow pixels in a blob's columns."""
+    rows = np.nonzero(yellow_mask(image)[:, blob.first:blob.last + 1].any(axis=1))[0]
+    return int(rows[0]), int(rows[-1])

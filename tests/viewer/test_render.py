@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from ar4sim.sim.pose import Pose
 from ar4sim.sim.render import (
     CameraPose,
     OffscreenRenderer,
@@ -19,6 +20,7 @@ from ar4sim.sim.render import (
     gl_backend,
     write_png,
 )
+from ar4sim.sim.render_framing import fit_camera, visible_box
 
 from .pictures import yellow_blobs, yellow_mask
 
@@ -59,7 +61,7 @@ def test_cameras_see_the_box_where_it_is(scene: tuple[mujoco.MjModel, mujoco.MjD
     model, data = scene
     with OffscreenRenderer(model, 320, 240) as renderer:
         front = renderer.render(data, "front")
-        gui = renderer.render(data)  # the default is the world's GUI camera
+        gui = renderer.render(data, "gui")
         # Gazebo's convention: the camera looks along its +x; yaw pi/2 turns it to +y.
         posed = renderer.render(data, CameraPose.from_xyz_rpy(0.5, -1.5, 0.1, 0, 0, math.pi / 2))
         level = renderer.render(data, CameraPose.from_xyz_rpy(0.5, -1.5, 0.4, 0, 0, math.pi / 2))
@@ -80,6 +82,66 @@ def test_cameras_see_the_box_where_it_is(scene: tuple[mujoco.MjModel, mujoco.MjD
     assert _centre_column(rolled) == pytest.approx(160, abs=6)
     assert abs(_centre_row(rolled) - 120) > 40
     assert yellow_blobs(away, min_pixels=20) == []
+
+
+# Two yellow boxes 2 m apart on a ground plane, and a blue one hidden in the collision group.
+TWO_BOXES = """
+<mujoco>
+  <worldbody>
+    <light pos="0 -1 3" dir="0 0.3 -1"/>
+    <geom name="ground" type="plane" size="0 0 1" rgba="0.3 0.3 0.3 1"/>
+    <body pos="-1 0 0.2"><geom type="box" size="0.1 0.1 0.2" rgba="1 1 0 1"/></body>
+    <body pos="1 0.3 0.1" euler="0 0 30">
+      <geom type="box" size="0.15 0.1 0.1" rgba="1 1 0 1"/>
+      <geom type="sphere" pos="0 0 3" size="0.1" group="3" rgba="0 0 1 1"/>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def _project(pose: Pose, fovy_deg: float, aspect: float, points: np.ndarray) -> np.ndarray:
+    """Return the points' picture coordinates, -1..1 across and up, seen from `pose`."""
+    R = pose.rotation()
+    relative = points - np.array(pose.position)
+    forward, right, up = relative @ R[:, 0], relative @ -R[:, 1], relative @ R[:, 2]
+    tan_v = math.tan(math.radians(fovy_deg) / 2)
+    return np.stack([right / (forward * tan_v * aspect), up / (forward * tan_v)], axis=1)
+
+
+@pytest.mark.parametrize("aspect", [16 / 9, 1.0, 0.5])
+def test_the_framing_fits_the_box_centred_with_its_margin(aspect: float) -> None:
+    lower, upper = np.array([-1.0, -0.4, 0.0]), np.array([1.2, 0.3, 0.9])
+    pose = fit_camera(lower, upper, 45.0, aspect, margin=0.1)
+    corners = np.array([[x, y, z] for x in (lower[0], upper[0]) for y in (lower[1], upper[1])
+                        for z in (lower[2], upper[2])])
+    seen = _project(pose, 45.0, aspect, corners)
+    reach = np.abs(seen).max(axis=0)
+    # Inside 1 - 2 * margin on both axes, touching it on one; centred on both.
+    assert reach.max() == pytest.approx(0.8) and (reach <= 0.8 + 1e-9).all()
+    assert seen.min(axis=0) == pytest.approx(-seen.max(axis=0))
+    # It looks down from the front right, and at the box.
+    assert pose.position[0] > upper[0] and pose.position[1] < lower[1]
+    assert pose.position[2] > upper[2]
+
+
+def test_the_default_camera_frames_every_model_but_planes_and_hidden_geoms() -> None:
+    model = mujoco.MjModel.from_xml_string(TWO_BOXES)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    lower, upper = visible_box(model, data)
+    # The plane and the collision-group sphere (at z = 3) are left out.
+    assert lower == pytest.approx([-1.1, -0.1, 0.0], abs=1e-6)
+    assert upper[2] == pytest.approx(0.4) and upper[0] > 1.1
+    with OffscreenRenderer(model, 320, 180) as renderer:
+        picture = renderer.render(data)
+        assert renderer.framing(data) == CameraPose(
+            fit_camera(lower, upper, float(model.vis.global_.fovy), 320 / 180))
+    mask = yellow_mask(picture)
+    rows, columns = np.nonzero(mask)
+    # Both boxes, whole: clear of every edge.
+    assert len(yellow_blobs(picture, min_pixels=20)) == 2
+    assert rows.min() > 5 and rows.max() < 175 and columns.min() > 10 and columns.max() < 310
 
 
 def test_unknown_camera_names_the_cameras(scene: tuple[mujoco.MjModel, mujoco.MjData]) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -11,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from .pictures import yellow_blobs
+from .pictures import blob_rows, yellow_blobs, yellow_mask
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
@@ -73,14 +74,35 @@ def _read_png(path: Path) -> np.ndarray:
     return np.asarray(Image.open(path).convert("RGB"))
 
 
-def test_snapshot_shows_both_arms_from_the_gui_camera(world: WorldProcess, tmp_path: Path) -> None:
+def test_the_default_snapshot_shows_both_arms_whole(world: WorldProcess, tmp_path: Path) -> None:
     out = tmp_path / "x.png"
     done = _ar4sim("snapshot", "-o", str(out))
     assert done.returncode == 0, done.stderr
     assert "world 'default'" in done.stdout
     picture = _read_png(out)
     assert picture.shape == (720, 1280, 3)
+    height, width = picture.shape[:2]
+    # Nothing yellow within 3 % of any edge: no arm is cut by the picture's border.
+    rows, columns = round(0.03 * height), round(0.03 * width)
+    mask = yellow_mask(picture)
+    assert not mask[:rows].any() and not mask[-rows:].any()
+    assert not mask[:, :columns].any() and not mask[:, -columns:].any()
     blobs = yellow_blobs(picture)
+    assert len(blobs) == 2, blobs
+    for blob in blobs:
+        top, bottom = blob_rows(picture, blob)
+        assert columns <= blob.first and blob.last < width - columns, blob
+        assert rows <= top and bottom < height - rows, (blob, top, bottom)
+        # A whole arm, not a sliver: a good share of the picture, base to gripper.
+        assert blob.pixels > 0.01 * height * width, blob
+        assert bottom - top > 0.2 * height and blob.last - blob.first > 0.1 * width, blob
+
+
+def test_snapshot_from_the_world_files_gui_camera(world: WorldProcess, tmp_path: Path) -> None:
+    out = tmp_path / "x.png"
+    done = _ar4sim("snapshot", "--camera", "gui", "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    blobs = yellow_blobs(_read_png(out))
     assert len(blobs) == 2, blobs
     assert blobs[0].last < 640 < blobs[1].first
 
@@ -114,21 +136,52 @@ def test_snapshot_errors_name_what_is_valid(world: WorldProcess, tmp_path: Path)
     assert "world 'elsewhere'" in done.stderr and "default" in done.stderr
 
 
-def test_record_video_writes_a_playable_mp4(world: WorldProcess, tmp_path: Path) -> None:
+WROTE_VIDEO = re.compile(
+    r"\((\d+) frames at (\S+) fps, \d+x\d+: (\S+) s of world 'default', t=(\S+) to (\S+) s, "
+    r"drawn (\d+) times in (\S+) s of wall time\)"
+)
+
+
+def test_record_video_plays_as_long_as_the_world_ran(world: WorldProcess, tmp_path: Path) -> None:
     import imageio_ffmpeg
 
     out = tmp_path / "out.mp4"
-    done = _ar4sim("record-video", "--duration", "1", "--fps", "10", "--width", "320",
-                   "--height", "240", "-o", str(out))
+    world.send("run")
+    world.expect("running")
+    try:
+        done = _ar4sim("record-video", "--duration", "3", "--width", "320", "--height", "240",
+                       "-o", str(out))
+    finally:
+        world.send("pause")
+        world.expect("paused")
     assert done.returncode == 0, done.stderr
-    frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(out))
-    assert frames == 10
-    assert seconds == pytest.approx(1.0, abs=0.15)
+    match = WROTE_VIDEO.search(done.stdout)
+    assert match, done.stdout
+    frames, fps, world_s, start_s, end_s, drawn, wall_s = (
+        float(value) for value in match.groups())
+    assert (frames, fps) == (90, 30)
+    assert world_s == pytest.approx(3.0, abs=1 / 30)
+    assert end_s - start_s == pytest.approx(3.0, abs=1 / 30)
+    # The world runs at real time here: recording 3 s of it takes about 3 s, however many
+    # pictures were drawn in that time.
+    assert wall_s == pytest.approx(3.0, abs=0.5) and drawn >= 2
+    # The file plays for 3 s, one frame either way.
+    counted, seconds = imageio_ffmpeg.count_frames_and_secs(str(out))
+    assert counted == 90
+    assert seconds == pytest.approx(3.0, abs=1 / 30)
     reader = imageio_ffmpeg.read_frames(str(out))
     meta = next(reader)
-    assert meta["size"] == (320, 240)
+    assert meta["size"] == (320, 240) and meta["fps"] == pytest.approx(30)
     first = np.frombuffer(next(reader), dtype=np.uint8).reshape(240, 320, 3)
-    assert yellow_blobs(first, min_pixels=50), "the video's first frame shows no arm"
+    assert len(yellow_blobs(first, min_pixels=50)) == 2, "the video's first frame shows no arms"
+
+
+def test_record_video_of_a_paused_world_says_so(world: WorldProcess, tmp_path: Path) -> None:
+    out = tmp_path / "out.mp4"
+    done = _ar4sim("record-video", "--duration", "1", "--timeout", "1", "-o", str(out))
+    assert done.returncode != 0
+    assert "stood still" in done.stderr and "pause: false" in done.stderr, done.stderr
+    assert not out.exists()
 
 
 def test_the_viewer_draws_the_world_models_from_the_scene_service(

@@ -1,7 +1,8 @@
 """A world server (with its scene service) holding two AR4 arms and a crate, as a process.
 
-Run as a script: prints `ready` once serving, moves the left arm's joint_1 to 1.0 rad when a
-line `turn` arrives on stdin, and stops at end of input.
+Run as a script: prints `ready` once serving (paused), moves the left arm's joint_1 to 1.0 rad
+when a line `turn` arrives on stdin, runs the world's clock on `run` and holds it on `pause`
+(answering `running`, `paused`), and stops at end of input.
 """
 
 from __future__ import annotations
@@ -50,6 +51,12 @@ def main() -> None:
                 world.data.qpos[world.model.jnt_qposadr[joint]] = 1.0
                 mujoco.mj_forward(world.model, world.data)
             print("turned", flush=True)
+        elif line.strip() == "run":
+            world.unpause()
+            print("running", flush=True)
+        elif line.strip() == "pause":
+            world.pause()
+            print("paused", flush=True)
     server.close()
     executor.shutdown()
     context.close()

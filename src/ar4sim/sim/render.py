@@ -8,6 +8,7 @@ without a GPU) is the default; `MUJOCO_GL=osmesa` or `glfw` choose another.
 
 from __future__ import annotations
 
+import logging
 import os
 import struct
 import zlib
@@ -51,7 +52,7 @@ class CameraPose:
         return cls(Pose.from_xyz_rpy(x, y, z, roll, pitch, yaw))
 
 
-#: A camera: None (the world's GUI camera, else an overview), a camera name, or a pose.
+#: A camera: None (every model framed, see render_framing), a camera name, or a pose.
 Camera = str | CameraPose | None
 
 
@@ -126,12 +127,21 @@ class OffscreenRenderer:
         self._viewport = mujoco.MjrRect(0, 0, width, height)
         self._pixels = np.empty((height, width, 3), dtype=np.uint8)
 
-    def _mjv_camera(self, camera: Camera) -> tuple[mujoco.MjvCamera, CameraPose | None]:
+    def framing(self, data: mujoco.MjData) -> CameraPose:
+        """Return the camera that shows every model drawn in `data`, whole, in this picture."""
+        from ar4sim.sim.render_framing import fit_camera, visible_box
+
+        lower, upper = visible_box(self.model, data, self._option.geomgroup)
+        return CameraPose(fit_camera(lower, upper, float(self.model.vis.global_.fovy),
+                                     self.width / self.height))
+
+    def _mjv_camera(self, camera: Camera, data: mujoco.MjData
+                    ) -> tuple[mujoco.MjvCamera, CameraPose | None]:
         import mujoco
 
         cam = mujoco.MjvCamera()
-        if camera is None and GUI_CAMERA in camera_names(self.model):
-            camera = GUI_CAMERA
+        if camera is None:
+            camera = self.framing(data)
         if isinstance(camera, str):
             index = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
             if index < 0:
@@ -140,17 +150,16 @@ class OffscreenRenderer:
             cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
             cam.fixedcamid = index
             return cam, None
-        # An overview of everything, from the front-left and above, as a fallback and a base
-        # whose frustum a pose camera keeps.
+        # A free camera gives the frustum (the model's fovy, the picture's aspect) that the
+        # pose then places; framing counts on that fovy.
         mujoco.mjv_defaultFreeCamera(self.model, cam)
-        cam.azimuth, cam.elevation = 120.0, -25.0
         return cam, camera
 
     def render(self, data: mujoco.MjData, camera: Camera = None) -> Image:
         """Return the picture of `data` seen from `camera`, as a (height, width, 3) uint8 array."""
         import mujoco
 
-        cam, pose = self._mjv_camera(camera)
+        cam, pose = self._mjv_camera(camera, data)
         self._gl.make_current()
         mujoco.mjv_updateScene(self.model, data, self._option, self._perturb, cam,
                                mujoco.mjtCatBit.mjCAT_ALL, self._scene)
@@ -252,8 +261,23 @@ class VideoWriter:
             self._writer.close()
             self._writer = None
 
+    def discard(self) -> None:
+        """Stop writing and remove the file."""
+        # With no frame sent, imageio-ffmpeg warns that the file is invalid: it is going.
+        quiet = logging.getLogger("imageio_ffmpeg")
+        was_disabled, quiet.disabled = quiet.disabled, True
+        try:
+            self.close()
+        finally:
+            quiet.disabled = was_disabled
+        self.path.unlink(missing_ok=True)
+
     def __enter__(self) -> VideoWriter:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, exc_type: type[BaseException] | None, *exc: object) -> None:
+        # A file cut short by an error goes; one stopped by Ctrl-C is kept, as far as it got.
+        if exc_type is not None and issubclass(exc_type, Exception):
+            self.discard()
+        else:
+            self.close()
