@@ -11,17 +11,14 @@ import os
 import signal
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
+
+import pytest
 
 from ar4sim.launch.execution.scratch_dir import PREFIX, remove_orphans
 
 from .rig import System, graph_env, seed_fixture
-
-
-def _start(args: list[str], tmp: Path) -> System:
-    system = System(args, graph_env(TMPDIR=str(tmp)))
-    system.start()
-    return system
 
 
 def _files_below(folder: Path) -> list[str]:
@@ -39,15 +36,26 @@ def _check_scratch_while_running(tmp: Path) -> None:
     assert [p.name for p in tmp.iterdir()] == [folders[0].name], _files_below(tmp)
 
 
+def _run(args: list[str], tmp: Path, stop_with: int, while_ready: Callable[[], None]) -> System:
+    """Launch `args` with TMPDIR in `tmp`, call `while_ready` at its ready line, stop it."""
+    system = System(args, graph_env(TMPDIR=str(tmp)))
+    system.start()
+    try:
+        system.wait_for_line("[launch]: ready:", 60)
+        while_ready()
+    finally:
+        system.stop(stop_with)
+        system.close()
+    return system
+
+
+SHIPPED = ["annin_ar4_multi_arm", "gazebo.launch.py"]
+
+
 def test_five_launches_stopped_with_ctrl_c_leave_no_file(tmp_path: Path) -> None:
     for _ in range(5):
-        system = _start(["annin_ar4_multi_arm", "gazebo.launch.py"], tmp_path)
-        try:
-            system.wait_for_line("[launch]: ready:", 60)
-            _check_scratch_while_running(tmp_path)
-        finally:
-            system.stop(signal.SIGINT)
-            system.close()
+        system = _run(SHIPPED, tmp_path, signal.SIGINT,
+                      lambda: _check_scratch_while_running(tmp_path))
         assert system.proc is not None and system.proc.returncode == 0, system.output()
         assert _files_below(tmp_path) == []
 
@@ -55,37 +63,22 @@ def test_five_launches_stopped_with_ctrl_c_leave_no_file(tmp_path: Path) -> None
 def test_the_upstream_launch_file_leaves_no_file(tmp_path: Path) -> None:
     upstream = seed_fixture("gazebo.launch.py")
     if upstream is None:
-        import pytest
-
         pytest.skip("the seed's fixtures are not beside the repository")
-    system = _start([str(upstream)], tmp_path)
-    try:
-        system.wait_for_line("[launch]: ready:", 60)
-        _check_scratch_while_running(tmp_path)
-    finally:
-        system.stop(signal.SIGTERM)
-        system.close()
+    _run([str(upstream)], tmp_path, signal.SIGTERM, lambda: _check_scratch_while_running(tmp_path))
     assert _files_below(tmp_path) == []
 
 
 def test_a_killed_launch_is_cleaned_up_by_the_next(tmp_path: Path) -> None:
     # A launch killed with SIGKILL cannot clean up; its folder stays until the next one starts.
-    system = _start(["annin_ar4_multi_arm", "gazebo.launch.py"], tmp_path)
-    try:
-        system.wait_for_line("[launch]: ready:", 60)
-    finally:
-        system.stop(signal.SIGKILL)
-        system.close()
+    _run(SHIPPED, tmp_path, signal.SIGKILL, lambda: None)
     left = [p.name for p in tmp_path.iterdir()]
     assert len(left) == 1 and left[0].startswith(PREFIX), left
-    system = _start(["annin_ar4_multi_arm", "gazebo.launch.py"], tmp_path)
-    try:
-        system.wait_for_line("[launch]: ready:", 60)
+
+    def orphan_gone() -> None:
         assert left[0] not in [p.name for p in tmp_path.iterdir()]
         _check_scratch_while_running(tmp_path)
-    finally:
-        system.stop(signal.SIGINT)
-        system.close()
+
+    _run(SHIPPED, tmp_path, signal.SIGINT, orphan_gone)
     assert _files_below(tmp_path) == []
 
 
