@@ -1,13 +1,22 @@
-"""Real-time factor of the dual-arm world: the full step vs raw mj_step of the same model.
+"""Real-time factor of the system a user runs, against raw mj_step of the same model.
 
-Full: the shipped empty world served by the world server (/clock and model poses published on
-a graph of its own: a free loopback port, a random ROS domain), two AR4 arms spawned from the
-real xacro at x = ∓0.5 m, each with its controller manager (joint_state_broadcaster,
-joint_trajectory_controller, gripper_controller) at 60 Hz on MuJoCo-backed hardware, both arms
-following back-and-forth trajectories, the world run by its own loop, unpaced (AR4SIM_RTF=0).
-Raw: `mj_step` alone on a fresh state of the same compiled model, for as many steps. The two
-take turns in rounds, so that load from other work on the machine weighs on both. Prints one
-JSON line: full_rtf, raw_rtf, ratio (goals: full_rtf >= 20, ratio >= 0.5).
+Full: the shipped `ar4sim launch annin_ar4_multi_arm gazebo.launch.py` with AR4SIM_RTF=0 (the
+launch machinery and every node it starts: world server, robot state publishers, controller
+managers with their spawner-loaded broadcaster, trajectory and gripper controllers, the /clock
+bridge), on a graph of its own (a free loopback port, a random ROS domain). A client in another
+process (`arm_client.py`) keeps both arms following trajectories through their
+follow_joint_trajectory actions and subscribes to /left/joint_states and /right/tf. The bench
+measures /clock against wall time while the world runs, from /clock messages it receives.
+Raw: `mj_step` alone, in the bench's process, on a fresh state of the world's compiled model
+(fetched from its scene service). The two take turns: the world is paused (its control
+service) while raw stepping runs, so that each has the machine to itself, and the rounds
+alternate so that a change of machine load (the machine is shared) hits both alike.
+
+Beside it, `world_only_ratio`: the world with its controller managers stepped in this process,
+no launch, no nodes, no client: what the graph and the nodes cost shows as the gap between the
+two ratios. Prints one JSON line: full_rtf, raw_rtf, ratio (goals: full_rtf >= 20,
+ratio >= 0.5), world_only_ratio, rounds_rtf (each round's full factor), client (what the client
+did and received).
 """
 
 from __future__ import annotations
@@ -15,8 +24,14 @@ from __future__ import annotations
 import json
 import math
 import os
+import statistics
+import subprocess
+import sys
+import tempfile
 import threading
 import time
+from pathlib import Path
+from typing import Any
 
 import mujoco
 
@@ -27,10 +42,16 @@ from ar4sim.packages.index import get_package_share_directory
 from ar4sim.sim.pose import Pose
 from ar4sim.sim.ros2_control_plugin import RobotControl, attach_controller_manager, find_plugin
 from ar4sim.sim.world import HookStage, World
-from startup import isolate_graph  # a sibling script; `python bench/rtf.py` puts bench/ first
+from startup import isolate_graph, stop  # a sibling; `python bench/rtf.py` puts bench/ first
 
 SIM_SECONDS = float(os.environ.get("BENCH_SIM_SECONDS", "10"))
 ROUNDS = 5
+WINDOW_S = float(os.environ.get("BENCH_WINDOW_S", "3"))
+"""Wall time the world runs in each round of the full measurement."""
+RAW_STEPS = 3000
+"""Raw mj_step calls before and after each round."""
+READY_TIMEOUT_S = 90.0
+BENCH = Path(__file__).resolve().parent
 CONTROLLERS = ("joint_state_broadcaster", "joint_trajectory_controller", "gripper_controller")
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 
@@ -78,16 +99,8 @@ def raw_steps(model: mujoco.MjModel, count: int) -> float:
     return time.perf_counter() - start
 
 
-def main() -> None:
-    isolate_graph()
-    context = Context()
-    try:
-        measure(context)
-    finally:
-        context.close()
-
-
-def measure(context: Context) -> None:
+def world_only_ratio(context: Context) -> float:
+    """Return full / raw for the world and its managers stepped here (no launch, no nodes)."""
     from ar4sim.sim.world_server import WorldServer
 
     world, robots = build_world()
@@ -96,11 +109,7 @@ def measure(context: Context) -> None:
         full_wall, raw_wall, steps = race(world, robots)
     finally:
         server.close()
-    sim_s = steps * world.step_size_s
-    full_rtf, raw_rtf = sim_s / full_wall, sim_s / raw_wall
-    print(json.dumps({"full_rtf": round(full_rtf, 2), "raw_rtf": round(raw_rtf, 2),
-                      "ratio": round(full_rtf / raw_rtf, 3), "sim_seconds": sim_s,
-                      "arms": len(robots)}))
+    return raw_wall / full_wall
 
 
 def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
@@ -151,6 +160,144 @@ def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
     assert world.time_ns == steps * world.step_ns
 
     return full_wall, raw_wall, steps
+
+
+class LineWatch:
+    """Reads a child's output in a thread, remembering it, and tells when a line appears."""
+
+    def __init__(self, proc: subprocess.Popen[str]) -> None:
+        self.proc = proc
+        self.lines: list[str] = []
+        self._changed = threading.Condition()
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self) -> None:
+        assert self.proc.stdout is not None
+        for line in self.proc.stdout:
+            with self._changed:
+                self.lines.append(line)
+                self._changed.notify_all()
+        with self._changed:
+            self._changed.notify_all()
+
+    def wait_for(self, text: str, timeout_s: float) -> None:
+        """Return once a line holds `text`; raise with the output if it does not come."""
+        deadline = time.monotonic() + timeout_s
+        with self._changed:
+            while not any(text in line for line in self.lines):
+                left = deadline - time.monotonic()
+                if left <= 0 or self.proc.poll() is not None:
+                    raise RuntimeError(f"no {text!r} within {timeout_s:g} s (exit "
+                                       f"{self.proc.poll()}):\n" + "".join(self.lines[-40:]))
+                self._changed.wait(min(left, 0.2))
+
+
+class ClockWatch:
+    """The latest /clock of the graph with the wall time it arrived (perf_counter)."""
+
+    def __init__(self, node: Any) -> None:
+        self.samples: list[tuple[float, int]] = []
+        self._lock = threading.Lock()
+        node.create_subscription("rosgraph_msgs/msg/Clock", "/clock", self._on_clock, 10)
+
+    def _on_clock(self, msg: Any) -> None:
+        with self._lock:
+            self.samples.append((time.perf_counter(), msg.clock.sec * 1_000_000_000
+                                 + msg.clock.nanosec))
+
+    def take(self) -> list[tuple[float, int]]:
+        """Return the samples since the last call."""
+        with self._lock:
+            taken, self.samples = self.samples, []
+        return taken
+
+
+def control(node: Any, client: Any, pause: bool) -> None:
+    """Pause or run the world through its control service."""
+    request = client.new_request()
+    request.world_control.pause = pause
+    response = client.call(request, timeout_s=10.0)
+    assert response.success, "the world refused its control request"
+
+
+def full_system(context: Context) -> dict[str, Any]:
+    """Measure the shipped launch with a client in another process (see the module doc)."""
+    from ar4sim.graph import MultiThreadedExecutor, Node
+    from ar4sim.viewer.remote_world import RemoteWorld
+
+    node = Node(context, "rtf_bench")
+    clock = ClockWatch(node)
+    controls = node.create_client("ros_gz_interfaces/srv/ControlWorld", "/world/default/control")
+    executor = MultiThreadedExecutor(num_threads=2)
+    executor.add_node(node)
+    threading.Thread(target=executor.spin, daemon=True).start()
+    env = {**os.environ, "AR4SIM_RTF": "0", "PYTHONUNBUFFERED": "1"}
+    launch = subprocess.Popen(
+        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
+        env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        text=True, start_new_session=True)
+    client: subprocess.Popen[str] | None = None
+    try:
+        LineWatch(launch).wait_for("[launch]: ready:", READY_TIMEOUT_S)
+        client = subprocess.Popen(
+            [sys.executable, str(BENCH / "arm_client.py"), "/left", "/right",
+             "--states", "/left", "--tf", "/right"],
+            env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, text=True)
+        client_out = LineWatch(client)
+        client_out.wait_for("client ready", READY_TIMEOUT_S)
+        world = RemoteWorld(node, "default")
+        world.refresh()
+        model = world.model
+        step_s = float(model.opt.timestep)
+        full_sim = full_wall = raw_wall = 0.0
+        raw_count = 0
+        rounds = []
+        for _ in range(ROUNDS):
+            control(node, controls, pause=True)
+            raw_wall += raw_steps(model, RAW_STEPS)
+            raw_count += RAW_STEPS
+            clock.take()
+            control(node, controls, pause=False)
+            time.sleep(WINDOW_S)
+            samples = clock.take()
+            control(node, controls, pause=True)
+            # From the first /clock of the window to the last: the world running, all of it.
+            (t0, s0), (t1, s1) = samples[0], samples[-1]
+            rounds.append((s1 - s0) / 1e9 / (t1 - t0))
+            full_sim += (s1 - s0) / 1e9
+            full_wall += t1 - t0
+            raw_wall += raw_steps(model, RAW_STEPS)
+            raw_count += RAW_STEPS
+        client.send_signal(2)
+        client.wait(30)
+        client_out.wait_for("goals_done", 10)
+        report = json.loads(next(line for line in client_out.lines if "goals_done" in line))
+        assert all(n > 0 for n in report["goals_done"].values()), report
+        assert all(n > 0 for n in report["received"].values()), report
+        full_rtf, raw_rtf = full_sim / full_wall, raw_count * step_s / raw_wall
+        return {"full_rtf": round(full_rtf, 2), "raw_rtf": round(raw_rtf, 2),
+                "ratio": round(full_rtf / raw_rtf, 3),
+                "rounds_rtf": [round(r, 2) for r in rounds],
+                "median_round_rtf": round(statistics.median(rounds), 2), "client": report}
+    finally:
+        if client is not None and client.poll() is None:
+            client.kill()
+        stop(launch)
+        executor.shutdown()
+
+
+def main() -> None:
+    isolate_graph()
+    logs = tempfile.TemporaryDirectory(prefix="ar4sim-rtf-bench-")
+    os.environ["AR4SIM_LOG_DIR"] = logs.name
+    context = Context()
+    try:
+        result = full_system(context)
+        result["world_only_ratio"] = round(world_only_ratio(context), 3)
+    finally:
+        context.close()
+        logs.cleanup()
+    print(json.dumps(result))
 
 
 if __name__ == "__main__":
