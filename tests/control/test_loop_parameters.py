@@ -52,7 +52,7 @@ def test_state_sample_is_the_last_cycles_and_the_same_object_when_read_twice() -
     r = Rig({"jtc": (JTC, jtc_params())})
     ctrl = r.controller("jtc")
     seen = []
-    ctrl.on_state = seen.append
+    ctrl.on_state = lambda: seen.append(ctrl.state_sample)
     assert ctrl.submit_trajectory(_ramp()) is None
     r.step(5)
     assert len(seen) == 5
@@ -72,7 +72,7 @@ def test_joint_state_follows_the_latest_cycle_and_runtime_extra_joints() -> None
     r = Rig({"jtc": (JTC, jtc_params()), "jsb": (JSB, {})})
     jsb = r.controller("jsb")
     seen = []
-    jsb.on_state = lambda js, dyn: seen.append((js, dyn))
+    jsb.on_state = lambda: seen.append((jsb.joint_state, jsb.dynamic_joint_state))
     assert r.controller("jtc").submit_trajectory(JointTrajectory(list(ARM_JOINTS), [
         TrajectoryPoint([0.1] * 6, [], [], [], 0.0)])) is None
     r.step(4)

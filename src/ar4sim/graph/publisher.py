@@ -91,6 +91,15 @@ class Publisher:
     def _on_matching(self, status: Any) -> None:
         self._remote_matched = status.matching
 
+    @property
+    def has_subscribers(self) -> bool:
+        """Tell whether a message published now would reach anyone (or be kept for later).
+
+        True with a subscription of this process or another's, or a transient-local cache: a
+        caller may skip building a message when it is False, and no one can tell.
+        """
+        return bool(self._local.subscriptions) or self._remote_matched or self._cache is not None
+
     def publish(self, msg: Any) -> bool:
         """Send `msg` to every subscription of the topic; return False if it could not go out.
 

@@ -36,6 +36,7 @@ from .errors import (
     UnknownTypeError,
 )
 from .interface_text import render_definition, render_schema
+from .makers import Maker, SlowPath, array_check, compile_maker
 from .names import KINDS, dds_type_name, split_name
 from .values import base_value
 
@@ -126,6 +127,7 @@ class TypeStore:
         self._definitions: dict[str, tuple[Any, Any]] = dict(self._rb.fielddefs)
         self._use_unsigned_bytes()
         self._plans: dict[str, tuple[_FieldPlan, ...]] = {}
+        self._makers: dict[str, Maker | None] = {}
         self._texts = dict(parsed.texts)
         self._defaults: dict[str, Mapping[str, Any]] = {**_STORE_DEFAULTS, **parsed.defaults}
         self._kinds = self._collect_kinds(parsed)
@@ -506,8 +508,34 @@ class TypeStore:
 
     def _build(self, name: str) -> Any:
         """Return a message of a known type with every field at its default."""
+        maker = self._maker(name)
+        if maker is not None:
+            return maker()
         values = {p.key: p.default() if p.fresh else p.default for p in self._plan(name)}
         return self._rb.types[name](**values)
+
+    def _maker(self, name: str) -> Maker | None:
+        """Return the generated maker of message type ``name`` (compiled on first use)."""
+        try:
+            return self._makers[name]
+        except KeyError:
+            pass
+        plan = self._plan(name)
+        maker = compile_maker(
+            self._rb.types[name],
+            [(p.key, p.fresh, p.default, array_check(p.desc, NUMPY_DTYPES, _convert_array))
+             for p in plan],
+            hashing.EMPTY_MEMBER[0],
+        )
+        # Same maker whichever thread compiles first; a race only repeats work.
+        self._makers[name] = maker
+        return maker
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Return the state to pickle: the generated makers stay behind (rebuilt on use)."""
+        state = dict(self.__dict__)
+        state["_makers"] = {}
+        return state
 
     def _build_many(self, name: str, count: int) -> list[Any]:
         """Return ``count`` default messages of type ``name``."""
@@ -520,6 +548,14 @@ class TypeStore:
         arrays and any default the definition writes (``Quaternion.w`` is 1.0). Numeric
         array values given as lists (or bytes, for uint8 arrays) become numpy arrays.
         """
+        maker = self._makers.get(name)
+        if maker is None:
+            maker = self._maker(self._message_name(name))
+        if maker is not None:
+            try:
+                return maker(**fields)
+            except (TypeError, SlowPath):
+                pass  # an unknown field or a value to convert: the planned path says which
         name = self._message_name(name)
         plan = self._plan(name)
         values = {p.key: p.default() if p.fresh else p.default for p in plan}

@@ -1,9 +1,10 @@
 """`joint_state_broadcaster/JointStateBroadcaster`: publish every joint's state each cycle.
 
-It claims no command interface. Each cycle it builds the `/joint_states` sample (position,
-velocity and effort per joint, NaN where an interface is missing) and the
-`/dynamic_joint_states` sample (every state interface of every component it reads), and hands
-them to `on_state`, which the graph side publishes.
+It claims no command interface. Each cycle it takes the state values and tells `on_state`; the
+graph side then reads the `/joint_states` sample (position, velocity and effort per joint, NaN
+where an interface is missing) and the `/dynamic_joint_states` sample (every state interface of
+every component it reads), each built only when read, so a topic nobody subscribes to costs
+nothing.
 """
 
 from __future__ import annotations
@@ -84,9 +85,9 @@ class JointStateBroadcaster(ControllerInterface):
         # keeps a sample of an older cycle.
         self._joint_state: tuple[_Taken, JointStateSample] | None = None
         self._dynamic_joint_state: tuple[_Taken, DynamicJointStateSample] | None = None
-        self.on_state: Callable[[JointStateSample, DynamicJointStateSample | None], None] | None
-        self.on_state = None
-        """Called each cycle with both samples (the graph side publishes them); must not block."""
+        self.on_state: Callable[[], None] | None = None
+        """Called after each cycle (the graph side reads the samples it publishes); must not
+        block."""
         self._names: list[str] = []
         self._slots_by_joint: list[dict[int, int]] = []
         self._dyn_names: list[str] = []
@@ -213,9 +214,7 @@ class JointStateBroadcaster(ControllerInterface):
         self._taken = (time_s, values, self._current_layout(), self._slots)
         if self.on_state is not None:
             try:
-                joint_state = self.joint_state
-                assert joint_state is not None
-                self.on_state(joint_state, self.dynamic_joint_state)
+                self.on_state()
             except Exception as exc:  # publishing is best effort, the loop goes on
                 self.logger.debug("joint state hook failed: %s", exc)
         return ReturnType.OK

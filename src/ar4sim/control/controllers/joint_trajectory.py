@@ -256,8 +256,9 @@ class JointTrajectoryController(ControllerInterface):
         # The command values `_write` set this cycle, by interface type (None: nothing written).
         self._written: dict[str, list[float]] | None = None
         self._state_built: tuple[_StateParts, ControllerStateSample] | None = None
-        self.on_state: Callable[[ControllerStateSample], None] | None = None
-        """Called with each cycle's state (the graph side publishes it); must not block."""
+        self.on_state: Callable[[], None] | None = None
+        """Called after each cycle; the graph side reads `state_sample` (built when first read)
+        where someone subscribes to it. Must not block."""
 
     # configuration --------------------------------------------------------------------------
     @property
@@ -757,8 +758,6 @@ class JointTrajectoryController(ControllerInterface):
                              settings.speed_scaling, start_s)
         if self.on_state is not None:
             try:
-                sample = self.state_sample
-                assert sample is not None
-                self.on_state(sample)
+                self.on_state()
             except Exception as exc:  # publishing is best effort, the loop goes on
                 self.logger.debug("controller_state hook failed: %s", exc)

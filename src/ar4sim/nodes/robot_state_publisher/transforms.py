@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ar4sim.description.kinematics import joint_motion, origin_transform
+from ar4sim.description.kinematics import origin_transform
 from ar4sim.description.urdf import Joint, UrdfModel
 from ar4sim.sim.pose import quat_from_matrix
 
@@ -41,7 +41,13 @@ def _transform(parent: str, child: str, matrix: np.ndarray) -> Transform:
 
 
 class JointTransforms:
-    """Computes the transforms of one URDF model, with `frame_prefix` on every frame id."""
+    """Computes the transforms of one URDF model, with `frame_prefix` on every frame id.
+
+    The moving joints' transforms come from one vectorised pass over all of them: a revolute
+    or continuous joint keeps its origin's translation and turns its origin's rotation by
+    q_axis(θ); a prismatic joint keeps the rotation and slides along its axis in the parent
+    frame. So each joint costs a few array elements, not a 4×4 product of its own.
+    """
 
     def __init__(self, model: UrdfModel, frame_prefix: str = "") -> None:
         self.model = model
@@ -53,6 +59,21 @@ class JointTransforms:
         self.mimics: dict[str, Joint] = {
             name: j for name, j in self.moving.items() if j.mimic is not None
         }
+        solved = [(name, j) for name, j in self.moving.items() if j.type not in _SKIPPED_TYPES]
+        self._index = {name: i for i, (name, _) in enumerate(solved)}
+        self._frames = [(frame_prefix + j.parent, frame_prefix + j.child) for _, j in solved]
+        origins = [self._origins[name] for name, _ in solved]
+        self._t0 = np.array([o[:3, 3] for o in origins]).reshape(-1, 3)
+        self._q0 = np.array([quat_from_matrix(o[:3, :3]) for o in origins]).reshape(-1, 4)
+        axes = np.array([j.axis for _, j in solved], dtype=float).reshape(-1, 3)
+        self._turns = np.array([j.type in ("revolute", "continuous") for _, j in solved])
+        # A revolute joint turns about its axis: q_axis(θ) = (cos θ/2, axis · sin θ/2).
+        self._half_axis = np.where(self._turns[:, None], axes, 0.0)
+        # A prismatic joint slides along its axis as its origin's rotation carries it.
+        self._slide = np.array([
+            o[:3, :3] @ a if not turns else np.zeros(3)
+            for o, a, turns in zip(origins, axes, self._turns, strict=True)
+        ]).reshape(-1, 3)
 
     def static_transforms(self) -> list[Transform]:
         """Return the transform of every fixed joint, in document order."""
@@ -74,18 +95,42 @@ class JointTransforms:
         return values
 
     def moving_transforms(self, positions: Mapping[str, float]) -> list[Transform]:
-        """Return one transform per moving joint that has a value (unknown names are ignored)."""
-        out: list[Transform] = []
+        """Return one transform per moving joint that has a value (unknown names are ignored).
+
+        In the order the values come (the joint state's, then mimics).
+        """
+        index = self._index
+        rows: list[int] = []
+        values: list[float] = []
         for name, value in self.values_with_mimics(positions).items():
-            joint = self.moving.get(name)
-            if joint is None or joint.type in _SKIPPED_TYPES or not math.isfinite(value):
-                continue
-            matrix = self._origins[name] @ joint_motion(joint, value)
-            out.append(
-                _transform(self.frame_prefix + joint.parent, self.frame_prefix + joint.child,
-                           matrix)
+            row = index.get(name)
+            if row is not None and math.isfinite(value):
+                rows.append(row)
+                values.append(value)
+        if not rows:
+            return []
+        q = np.asarray(values)
+        pick = np.asarray(rows)
+        turns = self._turns[pick]
+        half = 0.5 * np.where(turns, q, 0.0)
+        wa, sa = np.cos(half), np.sin(half)
+        ax, ay, az = self._half_axis[pick].T * sa
+        w0, x0, y0, z0 = self._q0[pick].T
+        # q0 ⊗ qa, with qa = (wa, ax, ay, az): the origin's rotation, then the joint's own.
+        w = w0 * wa - x0 * ax - y0 * ay - z0 * az
+        x = w0 * ax + wa * x0 + y0 * az - z0 * ay
+        y = w0 * ay + wa * y0 + z0 * ax - x0 * az
+        z = w0 * az + wa * z0 + x0 * ay - y0 * ax
+        scale = np.where(w < 0.0, -1.0, 1.0) / np.sqrt(w * w + x * x + y * y + z * z)
+        t = self._t0[pick] + self._slide[pick] * np.where(turns, 0.0, q)[:, None]
+        quats = (np.stack((x, y, z, w)) * scale).T  # w ≥ 0, as quat_from_matrix gives it
+        frames = self._frames
+        return [
+            Transform(frames[row][0], frames[row][1], (tx, ty, tz), (qx, qy, qz, qw))
+            for row, (tx, ty, tz), (qx, qy, qz, qw) in zip(
+                rows, t.tolist(), quats.tolist(), strict=True
             )
-        return out
+        ]
 
 
 class PublishRateLimit:

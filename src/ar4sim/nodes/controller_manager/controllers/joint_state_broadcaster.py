@@ -7,11 +7,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ar4sim.control.controllers.joint_state_broadcaster import (
-    DynamicJointStateSample,
-    JointStateBroadcaster,
-    JointStateSample,
-)
+from ar4sim.control.controllers.joint_state_broadcaster import JointStateBroadcaster
 from ar4sim.nodes.controller_manager.controllers.base import ControllerNode
 from ar4sim.nodes.controller_manager.conversions import dynamic_joint_state_msg, joint_state_msg
 
@@ -29,11 +25,16 @@ class JointStateBroadcasterNode(ControllerNode):
                                               f"{prefix}dynamic_joint_states", 10)
         controller.on_state = self._publish
 
-    def _publish(self, joint_state: JointStateSample,
-                 dynamic: DynamicJointStateSample | None) -> None:
-        self._joint_states.publish(joint_state_msg(self.store, joint_state))
-        if dynamic is not None:
-            self._dynamic.publish(dynamic_joint_state_msg(self.store, dynamic))
+    def _publish(self) -> None:
+        # Each message is built only where someone subscribes to it.
+        if self._joint_states.has_subscribers:
+            joint_state = self.jsb.joint_state
+            if joint_state is not None:
+                self._joint_states.publish(joint_state_msg(self.store, joint_state))
+        if self._dynamic.has_subscribers:
+            dynamic = self.jsb.dynamic_joint_state
+            if dynamic is not None:
+                self._dynamic.publish(dynamic_joint_state_msg(self.store, dynamic))
 
     def close(self) -> None:
         """Stop publishing from the loop, then destroy the node."""

@@ -55,8 +55,12 @@ class JointTrajectoryNode(ControllerNode):
         if why is not None:
             self.node.get_logger().error(f"trajectory on ~/joint_trajectory ignored: {why}")
 
-    def _publish_state(self, sample: Any) -> None:
-        self._state_pub.publish(controller_state_msg(self.store, sample))
+    def _publish_state(self) -> None:
+        # Built only for someone to read: most runs have no subscriber to the state.
+        if self._state_pub.has_subscribers:
+            sample = self.jtc.state_sample
+            if sample is not None:
+                self._state_pub.publish(controller_state_msg(self.store, sample))
 
     def _check(self, goal_msg: Any) -> str | None:
         why = self.jtc.check_goal(trajectory_goal_from_msg(goal_msg))
