@@ -235,3 +235,49 @@ def test_set_model_pose_moves_free_and_fixed_models() -> None:
     assert world.generation == generation + 1
     assert world.model_pose("post").position == pytest.approx((0.0, -1.0, 0.5))
     assert world.model_pose("ball").position == pytest.approx((1.0, 2.0, 3.0))
+
+
+def test_hooks_that_say_when_they_are_due_let_the_world_step_in_runs() -> None:
+    # Steps go in runs up to the earliest due time; each hook still sees the time it asked for.
+    stepped = World.from_sdf_text(_world_text(), environ={})
+    seen: list[tuple[str, int]] = []
+    due = {"before": 10_000_000, "after": 25_000_000}
+
+    def before(w: World) -> None:
+        if w.time_ns >= due["before"]:
+            seen.append(("before", w.time_ns))
+            due["before"] += 10_000_000
+
+    def after(w: World) -> None:
+        if w.time_ns >= due["after"]:
+            seen.append(("after", w.time_ns))
+            due["after"] += 25_000_000
+
+    stepped.add_hook(HookStage.BEFORE_STEP, before, "b", next_due_ns=lambda: due["before"])
+    stepped.add_hook(HookStage.AFTER_STEP, after, "a", next_due_ns=lambda: due["after"])
+    calls = []
+    stepped.add_hook(HookStage.AFTER_STEP, lambda w: calls.append(w.time_ns), "count",
+                     next_due_ns=lambda: 10**18)
+    status = stepped.step(60)
+    assert status.ok and status.steps == 60 and stepped.time_ns == 60_000_000
+    assert seen == [("before", 10_000_000), ("before", 20_000_000), ("after", 25_000_000),
+                    ("before", 30_000_000), ("before", 40_000_000), ("after", 50_000_000),
+                    ("before", 50_000_000)]
+    # Hooks ran at the ends of 7 runs, not around each of the 60 steps.
+    assert calls == [10_000_000, 20_000_000, 25_000_000, 30_000_000, 40_000_000, 50_000_000,
+                     60_000_000]
+    # The physics is the same as one step at a time.
+    single = World.from_sdf_text(_world_text(), environ={})
+    for _ in range(60):
+        single.step(1)
+    assert np.array_equal(single.data.qpos, stepped.data.qpos)
+    assert np.array_equal(single.data.qvel, stepped.data.qvel)
+
+
+def test_one_hook_without_a_due_time_keeps_every_step_single() -> None:
+    world = World.from_sdf_text(_world_text(), environ={})
+    times: list[int] = []
+    world.add_hook(HookStage.BEFORE_STEP, lambda w: None, "due", next_due_ns=lambda: 10**18)
+    world.add_hook(HookStage.AFTER_STEP, lambda w: times.append(w.time_ns), "every step")
+    world.step(5)
+    assert times == [1_000_000, 2_000_000, 3_000_000, 4_000_000, 5_000_000]

@@ -46,6 +46,10 @@ class ControlLoop:
         """Return how many cycles ran since the start (or the last reset)."""
         return self._count
 
+    def next_due_ns(self) -> int:
+        """Return the world time of the next cycle (the world may step up to it in one go)."""
+        return self._next_ns
+
     def _boundary_ns(self, index: int) -> int:
         """Return the time of period boundary `index`, counted from the first cycle."""
         return self._start_ns + (index * self._ns_per_count) // self._count_per_period

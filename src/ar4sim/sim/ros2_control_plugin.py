@@ -129,7 +129,7 @@ def attach_controller_manager(
     except ControlError as exc:
         raise SpawnError(f"controller manager of '{model.name}': {exc}") from exc
     loop = ControlLoop(manager.cycle, manager.update_rate, f"{config.namespace}/controller_manager")
-    hook = world.add_hook(HookStage.BEFORE_STEP, loop, loop.name)
+    hook = world.add_hook(HookStage.BEFORE_STEP, loop, loop.name, next_due_ns=loop.next_due_ns)
     reset_hook = world.add_hook(HookStage.RESET, loop.reset, f"{loop.name} reset")
     return RobotControl(model, config, manager, loop, hook, reset_hook, owner)
 

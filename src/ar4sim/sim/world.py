@@ -2,8 +2,12 @@
 
 Everything that acts on the physics does so from a hook: each step runs the BEFORE_STEP hooks
 (in the order they were added), then `mj_step`, then the AFTER_STEP hooks (in order). A RESET
-hook runs after a reset. Spawning adds to the MjSpec and recompiles it, keeping the state (joint
-positions, velocities, time) of everything already in the world.
+hook runs after a reset. A hook that can say when it next has work (`next_due_ns`: a controller
+manager's next cycle, the next pose message) lets the world take the steps up to then in one
+`mj_step(nstep=…)` call; it then runs at the ends of those runs of steps, never later than due.
+Only while every hook of the world can say so are steps taken in runs: a hook without
+`next_due_ns` runs around every step, as before. Spawning adds to the MjSpec and recompiles
+it, keeping the state (joint positions, velocities, time) of everything already in the world.
 """
 
 from __future__ import annotations
@@ -50,6 +54,8 @@ class HookStage(enum.Enum):
 
 
 Hook = Callable[["World"], None]
+NextDue = Callable[[], int]
+"""Returns the earliest world time (ns) at which a hook has work; it runs then at the latest."""
 
 
 @dataclass(frozen=True)
@@ -79,6 +85,7 @@ class StepStatus:
 class _HookEntry:
     handle: HookHandle
     hook: Hook
+    next_due_ns: NextDue | None = None
 
 
 class World:
@@ -222,12 +229,19 @@ class World:
             self._pacer.real_time_factor = value
 
     # -- hooks ---------------------------------------------------------------------------------
-    def add_hook(self, stage: HookStage, hook: Hook, name: str = "") -> HookHandle:
-        """Run `hook(world)` at `stage`, after the hooks already added to that stage."""
+    def add_hook(
+        self, stage: HookStage, hook: Hook, name: str = "", next_due_ns: NextDue | None = None
+    ) -> HookHandle:
+        """Run `hook(world)` at `stage`, after the hooks already added to that stage.
+
+        With `next_due_ns`, the hook may be run only at the ends of runs of steps, none of which
+        passes the time it returns (see the module docstring); it must then do nothing when
+        called before that time.
+        """
         with self._hook_lock:
             self._serial += 1
             handle = HookHandle(stage, name or getattr(hook, "__name__", "hook"), self._serial)
-            self._hooks[stage] = (*self._hooks[stage], _HookEntry(handle, hook))
+            self._hooks[stage] = (*self._hooks[stage], _HookEntry(handle, hook, next_due_ns))
             self._mirror_step_hooks()
             return handle
 
@@ -278,19 +292,22 @@ class World:
             warning = data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
             bad_before = warning.number
             mj_step = mujoco.mj_step
-            for _ in range(max(0, count)):
+            step_ns = self.step_ns
+            while done < count:
                 if stop_on_pause and self._paused:
                     break  # a hook paused the world (run_to_sim_time): the batch ends here
-                # The stages' loops are written out here: they run twice per physics step.
-                for entry in self._before_step:
+                # The stages' loops are written out here: they run around every run of steps.
+                before, after = self._before_step, self._after_step
+                for entry in before:
                     try:
                         entry.hook(self)
                     except Exception as exc:  # noqa: BLE001 - a failing hook must not stop it
                         self._hook_failed(entry, HookStage.BEFORE_STEP, exc, errors)
-                mj_step(model, data)
-                self._steps += 1
-                done += 1
-                for entry in self._after_step:
+                run = self._run_length(count - done, before, after, step_ns)
+                mj_step(model, data, nstep=run) if run > 1 else mj_step(model, data)
+                self._steps += run
+                done += run
+                for entry in after:
                     try:
                         entry.hook(self)
                     except Exception as exc:  # noqa: BLE001 - a failing hook must not stop it
@@ -301,6 +318,31 @@ class World:
                     "MuJoCo reset the state"
                 )
         return StepStatus(done, self.time_ns, tuple(errors))
+
+    def _run_length(
+        self, most: int, before: tuple[_HookEntry, ...], after: tuple[_HookEntry, ...],
+        step_ns: int,
+    ) -> int:
+        """Return how many steps may go in one call: up to `most`, none past a hook's due time.
+
+        A before-step hook due at T must run before the step that starts at T; an after-step
+        hook due at T after the step that reaches T.
+        """
+        if most <= 1:
+            return most
+        now_ns = self._steps * step_ns
+        run = most
+        for entry in before:
+            due = entry.next_due_ns
+            if due is None:
+                return 1
+            run = min(run, (due() - now_ns) // step_ns)
+        for entry in after:
+            due = entry.next_due_ns
+            if due is None:
+                return 1
+            run = min(run, -((now_ns - due()) // step_ns))
+        return max(1, run)
 
     def run(self, stop: threading.Event, on_status: Callable[[StepStatus], None] | None = None
             ) -> None:

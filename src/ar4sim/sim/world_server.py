@@ -144,7 +144,8 @@ class WorldServer:
             raise SimError(f"parameter real_time_factor: {result.reason}")
         self.node.add_on_set_parameters_callback(self._on_parameters)
         self._publish_hook = world.add_hook(
-            HookStage.AFTER_STEP, self._after_step, "world server publishers"
+            HookStage.AFTER_STEP, self._after_step, "world server publishers",
+            next_due_ns=self._next_due_ns,
         )
         for warning in world.sdf.warnings:
             self.logger.warning(warning)
@@ -188,15 +189,21 @@ class WorldServer:
             self.logger.error(error)
 
     # -- publishing (AFTER_STEP hook, in the world thread) ------------------------------------
+    def _next_due_ns(self) -> int:
+        """Return when the next pose message (or the end of run_to_sim_time) is due."""
+        until = self._run_until_ns
+        return self._next_pose_ns if until is None else min(self._next_pose_ns, until)
+
     def _after_step(self, world: World) -> None:
         now_ns = world.time_ns
         self._publish_clock()
         if now_ns >= self._next_pose_ns:
+            self._next_pose_ns = now_ns + self._pose_period_ns
             wall = time.monotonic()
-            # Unpaced, sim time outruns the wall clock: poses at most at their rate of wall time.
+            # Unpaced, sim time outruns the wall clock: poses at most at their rate of wall
+            # time (one that would come sooner is skipped, not held for the next step).
             if wall - self._last_pose_wall >= self._pose_period_ns / NS_PER_S:
                 self._last_pose_wall = wall
-                self._next_pose_ns = now_ns + self._pose_period_ns
                 self.pose_pub.publish(self.pose_message())
         if self._run_until_ns is not None and now_ns >= self._run_until_ns:
             self._run_until_ns = None
