@@ -110,3 +110,28 @@ def test_router_port_taken_by_something_else_warns_and_runs_alone(caplog) -> Non
             executor.spin_once(1.0)
             assert got == ["still works"]
     assert "does not answer as Zenoh" in caplog.text
+
+
+def test_a_process_joins_a_domain_with_more_tokens_than_zenohs_default_channel() -> None:
+    # Four arms make about 320 liveliness tokens; Zenoh's default reply channel holds 256 and a
+    # joining Context used to hang reading them. 1000 tokens here, then a new process joins.
+    import subprocess
+    import sys
+
+    from ar4sim.graph import Context
+
+    context = Context()
+    try:
+        key = f"@ros2_lv/{context.domain_id}"
+        tokens = [context.session.liveliness().declare_token(f"{key}/t{i}/x/y/z")
+                  for i in range(1000)]
+        joined = subprocess.run(
+            [sys.executable, "-c",
+             "from ar4sim.graph import Context\nc = Context()\nprint('joined')\nc.close()"],
+            capture_output=True, text=True, timeout=30,
+        )
+        assert joined.returncode == 0 and "joined" in joined.stdout, joined.stderr
+        for token in tokens:
+            token.undeclare()
+    finally:
+        context.close()

@@ -20,6 +20,8 @@ _ACTION_INFIX = "/_action/"
 _ACTION_SUFFIX = "/_action/feedback"
 _FEEDBACK_TYPE_SUFFIX = "_FeedbackMessage"
 _QUERY_TIMEOUT_S = 1.0
+_QUERY_REPLY_CAPACITY = 1 << 16
+"""Liveliness replies a joining process can take in: tokens of the whole domain, with room."""
 _SETTLE_S = 0.2
 """Longest a joining Context waits for its direct links before reading the graph."""
 _QUIET_S = 0.03
@@ -118,7 +120,13 @@ class GraphView:
             self._read_present(session)
 
     def _read_present(self, session: Any) -> None:
-        for reply in session.liveliness().get(self.key_expr, timeout=_QUERY_TIMEOUT_S):
+        import zenoh
+
+        # Zenoh's default reply channel holds 256 replies and a joining process blocked on a
+        # domain with more tokens (four arms have about 320): a channel room for every token.
+        handler = zenoh.handlers.FifoChannel(_QUERY_REPLY_CAPACITY)
+        replies = session.liveliness().get(self.key_expr, handler, timeout=_QUERY_TIMEOUT_S)
+        for reply in replies:
             if reply.ok is not None:
                 self._on_sample(reply.ok)
 
