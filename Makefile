@@ -54,8 +54,10 @@ pytest: venv test-deps
 
 test: lint typecheck pytest
 
+# Every benchmark prints one JSON line; system_rig.py and arm_client.py are their helpers.
+BENCH_HELPERS := bench/system_rig.py bench/arm_client.py
 bench: venv
-	for b in bench/*.py; do $(BIN)/python $$b; done
+	for b in $(filter-out $(BENCH_HELPERS),$(wildcard bench/*.py)); do $(BIN)/python $$b; done
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache

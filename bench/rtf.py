@@ -15,8 +15,9 @@ alternate so that a change of machine load (the machine is shared) hits both ali
 Beside it, `world_only_ratio`: the world with its controller managers stepped in this process,
 no launch, no nodes, no client: what the graph and the nodes cost shows as the gap between the
 two ratios. Prints one JSON line: full_rtf, raw_rtf, ratio (goals: full_rtf >= 20,
-ratio >= 0.5), world_only_ratio, rounds_rtf (each round's full factor), client (what the client
-did and received).
+ratio >= 0.5), world_only_ratio, no_client_rtf and no_client_ratio (the same launch measured
+before the client starts: arms standing, nothing sent to another process but /clock), rounds_rtf
+(each round's full factor), client (what the client did and received).
 """
 
 from __future__ import annotations
@@ -25,12 +26,9 @@ import json
 import math
 import os
 import statistics
-import subprocess
-import sys
 import tempfile
 import threading
 import time
-from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -42,7 +40,8 @@ from ar4sim.packages.index import get_package_share_directory
 from ar4sim.sim.pose import Pose
 from ar4sim.sim.ros2_control_plugin import RobotControl, attach_controller_manager, find_plugin
 from ar4sim.sim.world import HookStage, World
-from startup import isolate_graph, stop  # a sibling; `python bench/rtf.py` puts bench/ first
+from startup import isolate_graph  # siblings; `python bench/rtf.py` puts bench/ first
+from system_rig import ArmClient, ClockWatch, Launch, span
 
 SIM_SECONDS = float(os.environ.get("BENCH_SIM_SECONDS", "10"))
 ROUNDS = 5
@@ -51,7 +50,6 @@ WINDOW_S = float(os.environ.get("BENCH_WINDOW_S", "3"))
 RAW_STEPS = 3000
 """Raw mj_step calls before and after each round."""
 READY_TIMEOUT_S = 90.0
-BENCH = Path(__file__).resolve().parent
 CONTROLLERS = ("joint_state_broadcaster", "joint_trajectory_controller", "gripper_controller")
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 
@@ -142,8 +140,14 @@ def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
             stop[0].set()
             w.pause()  # the batch in flight ends here
 
+    def harness_due() -> int:
+        # The next trajectory start or the end of the round, whichever comes first.
+        now_ns = world.time_ns
+        return min(end_ns[0], (now_ns // period_ns + 1) * period_ns)
+
     send_all(world.time_s)
-    world.add_hook(HookStage.AFTER_STEP, harness, "bench trajectories and end")
+    world.add_hook(HookStage.AFTER_STEP, harness, "bench trajectories and end",
+                   next_due_ns=harness_due)
     model = world.model
     full_wall = raw_wall = 0.0
     for count in round_steps:
@@ -162,56 +166,6 @@ def race(world: World, robots: list[RobotControl]) -> tuple[float, float, int]:
     return full_wall, raw_wall, steps
 
 
-class LineWatch:
-    """Reads a child's output in a thread, remembering it, and tells when a line appears."""
-
-    def __init__(self, proc: subprocess.Popen[str]) -> None:
-        self.proc = proc
-        self.lines: list[str] = []
-        self._changed = threading.Condition()
-        threading.Thread(target=self._read, daemon=True).start()
-
-    def _read(self) -> None:
-        assert self.proc.stdout is not None
-        for line in self.proc.stdout:
-            with self._changed:
-                self.lines.append(line)
-                self._changed.notify_all()
-        with self._changed:
-            self._changed.notify_all()
-
-    def wait_for(self, text: str, timeout_s: float) -> None:
-        """Return once a line holds `text`; raise with the output if it does not come."""
-        deadline = time.monotonic() + timeout_s
-        with self._changed:
-            while not any(text in line for line in self.lines):
-                left = deadline - time.monotonic()
-                if left <= 0 or self.proc.poll() is not None:
-                    raise RuntimeError(f"no {text!r} within {timeout_s:g} s (exit "
-                                       f"{self.proc.poll()}):\n" + "".join(self.lines[-40:]))
-                self._changed.wait(min(left, 0.2))
-
-
-class ClockWatch:
-    """The latest /clock of the graph with the wall time it arrived (perf_counter)."""
-
-    def __init__(self, node: Any) -> None:
-        self.samples: list[tuple[float, int]] = []
-        self._lock = threading.Lock()
-        node.create_subscription("rosgraph_msgs/msg/Clock", "/clock", self._on_clock, 10)
-
-    def _on_clock(self, msg: Any) -> None:
-        with self._lock:
-            self.samples.append((time.perf_counter(), msg.clock.sec * 1_000_000_000
-                                 + msg.clock.nanosec))
-
-    def take(self) -> list[tuple[float, int]]:
-        """Return the samples since the last call."""
-        with self._lock:
-            taken, self.samples = self.samples, []
-        return taken
-
-
 def control(node: Any, client: Any, pause: bool) -> None:
     """Pause or run the world through its control service."""
     request = client.new_request()
@@ -220,10 +174,44 @@ def control(node: Any, client: Any, pause: bool) -> None:
     assert response.success, "the world refused its control request"
 
 
+def against_raw(
+    node: Any, controls: Any, clock: ClockWatch, rounds_wanted: int = ROUNDS
+) -> dict[str, Any]:
+    """Alternate windows of the running world with raw mj_step; return the factors."""
+    from ar4sim.viewer.remote_world import RemoteWorld
+
+    world = RemoteWorld(node, "default")
+    world.refresh()
+    model = world.model
+    step_s = float(model.opt.timestep)
+    full_sim = full_wall = raw_wall = 0.0
+    raw_count = 0
+    rounds = []
+    for _ in range(rounds_wanted):
+        control(node, controls, pause=True)
+        raw_wall += raw_steps(model, RAW_STEPS)
+        raw_count += RAW_STEPS
+        clock.take()
+        control(node, controls, pause=False)
+        time.sleep(WINDOW_S)
+        samples = clock.take()
+        control(node, controls, pause=True)
+        # From the first /clock of the window to the last: the world running, all of it.
+        sim_s, wall_s = span(samples)
+        rounds.append(sim_s / wall_s)
+        full_sim += sim_s
+        full_wall += wall_s
+        raw_wall += raw_steps(model, RAW_STEPS)
+        raw_count += RAW_STEPS
+    full_rtf, raw_rtf = full_sim / full_wall, raw_count * step_s / raw_wall
+    return {"full_rtf": round(full_rtf, 2), "raw_rtf": round(raw_rtf, 2),
+            "ratio": round(full_rtf / raw_rtf, 3), "rounds_rtf": [round(r, 2) for r in rounds],
+            "median_round_rtf": round(statistics.median(rounds), 2)}
+
+
 def full_system(context: Context) -> dict[str, Any]:
     """Measure the shipped launch with a client in another process (see the module doc)."""
     from ar4sim.graph import MultiThreadedExecutor, Node
-    from ar4sim.viewer.remote_world import RemoteWorld
 
     node = Node(context, "rtf_bench")
     clock = ClockWatch(node)
@@ -231,58 +219,19 @@ def full_system(context: Context) -> dict[str, Any]:
     executor = MultiThreadedExecutor(num_threads=2)
     executor.add_node(node)
     threading.Thread(target=executor.spin, daemon=True).start()
-    env = {**os.environ, "AR4SIM_RTF": "0", "PYTHONUNBUFFERED": "1"}
-    launch = subprocess.Popen(
-        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
-        env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-        text=True, start_new_session=True)
-    client: subprocess.Popen[str] | None = None
     try:
-        LineWatch(launch).wait_for("[launch]: ready:", READY_TIMEOUT_S)
-        client = subprocess.Popen(
-            [sys.executable, str(BENCH / "arm_client.py"), "/left", "/right",
-             "--states", "/left", "--tf", "/right"],
-            env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, text=True)
-        client_out = LineWatch(client)
-        client_out.wait_for("client ready", READY_TIMEOUT_S)
-        world = RemoteWorld(node, "default")
-        world.refresh()
-        model = world.model
-        step_s = float(model.opt.timestep)
-        full_sim = full_wall = raw_wall = 0.0
-        raw_count = 0
-        rounds = []
-        for _ in range(ROUNDS):
-            control(node, controls, pause=True)
-            raw_wall += raw_steps(model, RAW_STEPS)
-            raw_count += RAW_STEPS
-            clock.take()
-            control(node, controls, pause=False)
-            time.sleep(WINDOW_S)
-            samples = clock.take()
-            control(node, controls, pause=True)
-            # From the first /clock of the window to the last: the world running, all of it.
-            (t0, s0), (t1, s1) = samples[0], samples[-1]
-            rounds.append((s1 - s0) / 1e9 / (t1 - t0))
-            full_sim += (s1 - s0) / 1e9
-            full_wall += t1 - t0
-            raw_wall += raw_steps(model, RAW_STEPS)
-            raw_count += RAW_STEPS
-        client.send_signal(2)
-        client.wait(30)
-        client_out.wait_for("goals_done", 10)
-        report = json.loads(next(line for line in client_out.lines if "goals_done" in line))
-        assert all(n > 0 for n in report["goals_done"].values()), report
-        assert all(n > 0 for n in report["received"].values()), report
-        full_rtf, raw_rtf = full_sim / full_wall, raw_count * step_s / raw_wall
-        return {"full_rtf": round(full_rtf, 2), "raw_rtf": round(raw_rtf, 2),
-                "ratio": round(full_rtf / raw_rtf, 3),
-                "rounds_rtf": [round(r, 2) for r in rounds],
-                "median_round_rtf": round(statistics.median(rounds), 2), "client": report}
+        with Launch(["annin_ar4_multi_arm", "gazebo.launch.py"]) as launch:
+            launch.wait_ready(READY_TIMEOUT_S)
+            # The same launch before any client: the arms stand, nothing leaves the process
+            # but /clock to this bench. What the client costs is the gap to the full figure.
+            idle = against_raw(node, controls, clock, rounds_wanted=2)
+            with ArmClient(["/left", "/right"], states=["/left"], tf=["/right"]) as client:
+                client.wait_ready(READY_TIMEOUT_S)
+                result = against_raw(node, controls, clock)
+                result["client"] = client.finish()
+        result["no_client_rtf"], result["no_client_ratio"] = idle["full_rtf"], idle["ratio"]
+        return result
     finally:
-        if client is not None and client.poll() is None:
-            client.kill()
-        stop(launch)
         executor.shutdown()
 
 

@@ -3,11 +3,17 @@
 For each N a launch file is generated with the seed's structure (the ros_gz_sim world include,
 then per arm under its own namespace: xacro robot_description, robot_state_publisher, three
 spawners, create; one /clock bridge), the arms on a grid 1 m apart. It runs as
-`ar4sim launch` (one process, AR4SIM_RTF=0: as fast as it goes). Once every controller is active,
-the bench publishes one long trajectory to every arm's joint_trajectory_controller and measures
-the real-time factor from two /clock samples a window of wall time apart, while all arms move,
-and the launch's resident memory. Prints one JSON line: {"scale": [{arms, rtf, rss_mb,
-ready_s, wall_ms_per_sim_s_per_arm}, ...]} (goals: cost linear in N; 32 arms at rtf >= 1).
+`ar4sim launch FILE` (one process, AR4SIM_RTF=0: as fast as it goes) on a graph of its own (a
+free loopback port, a random ROS domain); ready_s is the time from its start to its `ready:`
+line. A client in another process (`arm_client.py`) then keeps every arm following trajectories
+through its follow_joint_trajectory action and subscribes to the first arm's joint_states and
+the last arm's tf. Once it says `client ready`, the bench measures the real-time factor from the
+/clock messages a node of its own receives over a window of wall time (first to last), and the
+launch's resident memory (VmRSS, with its descendants). The client's report proves the arms
+moved: every arm finished a goal. Prints one JSON line: {"scale": [{arms, rtf, rss_mb, ready_s,
+wall_ms_per_sim_s_per_arm, goals_done}, ...], "cost_per_arm_growth" (wall_ms_per_sim_s_per_arm
+at the most arms over that at the fewest; 1.0 is flat), "window_s", "goal"}. A count that fails
+is reported with its error, the others still measure, and the bench exits 1.
 """
 
 from __future__ import annotations
@@ -18,17 +24,19 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 from typing import Any
 
-from startup import NotReadyError, isolate_graph, stop, wait_until_ready
+from arm_client import TRAJECTORY_S  # siblings; `python bench/scale.py` puts bench/ first
+from startup import isolate_graph
+from system_rig import ArmClient, ClockWatch, Launch, span
 
 COUNTS = [int(n) for n in os.environ.get("BENCH_ARMS", "2,8,32").split(",")]
 WINDOW_S = float(os.environ.get("BENCH_WINDOW_S", "5"))
-JOINTS = [f"joint_{i}" for i in range(1, 7)]
 READY_TIMEOUT_S = float(os.environ.get("BENCH_READY_TIMEOUT_S", "120"))
-TRAJECTORY_S = 600.0  # longer than any window at any factor, so no arm stops while measured
+GOAL = {"arms": 32, "rtf_min": 1.0, "cost_per_arm": "flat from 2 to 32 arms"}
 
 LAUNCH = '''
 import os
@@ -90,117 +98,76 @@ def arms_on_grid(count: int) -> list[tuple[str, float, float]]:
     return [(f"/arm_{i}", float(i % side), float(i // side)) for i in range(count)]
 
 
-def one_message(node: Any, executor: Any, msg_type: str, topic: str) -> tuple[Any, float]:
-    """Return the next message on `topic` and the perf_counter time it arrived."""
-    got: list[tuple[Any, float]] = []
-    subscription = node.create_subscription(
-        msg_type, topic, lambda msg: got or got.append((msg, time.perf_counter())), 10
-    )
-    try:
-        deadline = time.perf_counter() + 30.0
-        while not got:
-            if time.perf_counter() > deadline:
-                raise SystemExit(f"no message on {topic} within 30 s")
-            executor.spin_once(timeout_s=0.01)
-        return got[0]
-    finally:
-        node.destroy_subscription(subscription)
-
-
-def sim_seconds(clock: Any) -> float:
-    """Return a rosgraph_msgs/Clock in seconds."""
-    return float(clock.clock.sec) + float(clock.clock.nanosec) * 1e-9
-
-
-def send_trajectories(node: Any, namespaces: list[str]) -> None:
-    """Publish one long back-and-forth trajectory to every arm (starting now, phase per arm)."""
-    from ar4sim.msgs.store import default_store
-
-    store = default_store()
-    for k, ns in enumerate(namespaces):
-        points = []
-        for i in range(1, int(TRAJECTORY_S / 0.5) + 1):
-            t = 0.5 * i
-            points.append(store.new(
-                "trajectory_msgs/msg/JointTrajectoryPoint",
-                positions=[0.4 * math.sin(0.8 * t + k)] * len(JOINTS),
-                time_from_start=store.new("builtin_interfaces/msg/Duration",
-                                          sec=int(t), nanosec=int(round((t % 1) * 1e9))),
-            ))
-        message = store.new("trajectory_msgs/msg/JointTrajectory", joint_names=JOINTS,
-                            points=points)
-        publisher = node.create_publisher(
-            "trajectory_msgs/msg/JointTrajectory",
-            f"{ns}/joint_trajectory_controller/joint_trajectory", 10,
-        )
-        deadline = time.perf_counter() + 10.0
-        while publisher.get_subscription_count() == 0 and time.perf_counter() < deadline:
-            time.sleep(0.01)
-        publisher.publish(message)
+def family(pid: int) -> list[int]:
+    """Return `pid` and its descendants, from every process's parent in /proc."""
+    children: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            # "pid (comm) state ppid ...": comm may hold spaces and parentheses.
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue  # it ended meanwhile
+        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    found, todo = [], [pid]
+    while todo:
+        member = todo.pop()
+        found.append(member)
+        todo += children.get(member, [])
+    return found
 
 
 def rss_mb(pid: int) -> float:
-    """Return the resident memory of process `pid` and its children, in MiB (Linux /proc)."""
+    """Return the resident memory of process `pid` and its descendants, in MiB (VmRSS)."""
     total_kb = 0
-    pids = [pid]
-    try:
-        children = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
-        pids += [int(c) for c in children]
-    except OSError:
-        pass
-    for p in pids:
+    for member in family(pid):
         try:
-            for line in Path(f"/proc/{p}/status").read_text().splitlines():
-                if line.startswith("VmRSS:"):
-                    total_kb += int(line.split()[1])
+            status = Path(f"/proc/{member}/status").read_text()
         except OSError:
-            continue
+            continue  # it ended meanwhile
+        total_kb += sum(int(line.split()[1]) for line in status.splitlines()
+                        if line.startswith("VmRSS:"))
     return total_kb / 1024.0
 
 
-def measure(node: Any, executor: Any, count: int, folder: Path) -> dict[str, Any]:
-    """Run the generated launch with `count` arms and return its numbers."""
+def measure(clock: ClockWatch, count: int, folder: Path) -> dict[str, Any]:
+    """Run the generated launch with `count` arms, driven by the client; return its numbers."""
     arms = arms_on_grid(count)
+    namespaces = [ns for ns, _, _ in arms]
     path = folder / f"arms_{count}.launch.py"
     path.write_text(LAUNCH.format(arms=arms))
-    env = dict(os.environ, AR4SIM_RTF="0")
-    start = time.perf_counter()
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "ar4sim", "launch", str(path)],
-        env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
-    )
+    entry: dict[str, Any] = {"arms": count, "rtf": None, "rss_mb": None, "ready_s": None}
     try:
-        namespaces = [ns for ns, _, _ in arms]
-        try:
-            ready = wait_until_ready(node, executor, proc, namespaces, timeout_s=READY_TIMEOUT_S)
-        except NotReadyError as exc:
-            # Reported, not raised: the other counts still measure.
-            return {"arms": count, "rtf": None, "rss_mb": round(rss_mb(proc.pid), 1),
-                    "ready_s": None, "error": str(exc)}
-        send_trajectories(node, namespaces)
-        time.sleep(0.5)  # let every controller take its trajectory before the window opens
-        first, t0 = one_message(node, executor, "rosgraph_msgs/msg/Clock", "/clock")
-        time.sleep(WINDOW_S)
-        last, t1 = one_message(node, executor, "rosgraph_msgs/msg/Clock", "/clock")
-        memory = rss_mb(proc.pid)
-        for ns in (namespaces[0], namespaces[-1]):
-            states, _ = one_message(node, executor, "sensor_msgs/msg/JointState",
-                                    f"{ns}/joint_states")
-            speed = max(abs(float(v)) for v in states.velocity)
-            assert speed > 1e-3, f"{ns} is not following its trajectory (speed {speed})"
-    finally:
-        stop(proc)
-    rtf = (sim_seconds(last) - sim_seconds(first)) / (t1 - t0)
-    return {
-        "arms": count,
-        "rtf": round(rtf, 2),
-        "rss_mb": round(memory, 1),
-        "ready_s": round(ready - start, 2),
-        "wall_ms_per_sim_s_per_arm": round(1000.0 / (rtf * count), 2),
-    }
+        with Launch([str(path)]) as launch:
+            entry["ready_s"] = round(launch.wait_ready(READY_TIMEOUT_S), 2)
+            with ArmClient(namespaces, states=namespaces[:1], tf=namespaces[-1:]) as client:
+                client.wait_ready(READY_TIMEOUT_S)
+                clock.take()
+                time.sleep(WINDOW_S)
+                samples = clock.take()
+                entry["rss_mb"] = round(rss_mb(launch.proc.pid), 1)
+                sim_s, wall_s = span(samples)
+                # However slow the world, every arm gets the time to finish the goal it had
+                # accepted before the window (the client was ready then).
+                goal_ends_ns = samples[0][1] + int((TRAJECTORY_S + 1.0) * 1e9)
+                clock.wait_for_sim_ns(goal_ends_ns, READY_TIMEOUT_S)
+                report = client.finish()
+    except (RuntimeError, AssertionError, subprocess.TimeoutExpired) as exc:
+        # Reported, not raised: the other counts still measure.
+        return {**entry, "error": str(exc)}
+    rtf = sim_s / wall_s
+    return {**entry, "rtf": round(rtf, 2),
+            "wall_ms_per_sim_s_per_arm": round(1000.0 / (rtf * count), 2),
+            "goals_done": sum(report["goals_done"].values())}
 
 
-def main() -> None:
+def cost_growth(results: list[dict[str, Any]]) -> float | None:
+    """Return the cost per arm at the most arms over that at the fewest (None: too few ran)."""
+    costs = [r["wall_ms_per_sim_s_per_arm"] for r in sorted(results, key=lambda r: r["arms"])
+             if "wall_ms_per_sim_s_per_arm" in r]
+    return round(costs[-1] / costs[0], 2) if len(costs) >= 2 else None
+
+
+def main() -> int:
     isolate_graph()
     from ar4sim.graph import Context, Node, SingleThreadedExecutor
 
@@ -208,17 +175,21 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="ar4sim-scale-bench-") as folder:
         os.environ["AR4SIM_LOG_DIR"] = str(Path(folder) / "log")
         context = Context()
+        executor = SingleThreadedExecutor()
         try:
             node = Node(context, "scale_bench")
-            executor = SingleThreadedExecutor()
+            clock = ClockWatch(node)
             executor.add_node(node)
+            threading.Thread(target=executor.spin, daemon=True).start()
             for count in COUNTS:
-                results.append(measure(node, executor, count, Path(folder)))
-            executor.shutdown()
+                results.append(measure(clock, count, Path(folder)))
         finally:
+            executor.shutdown()
             context.close()
-    print(json.dumps({"scale": results, "window_s": WINDOW_S}))
+    print(json.dumps({"scale": results, "cost_per_arm_growth": cost_growth(results),
+                      "window_s": WINDOW_S, "goal": GOAL}))
+    return 1 if any("error" in r for r in results) else 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

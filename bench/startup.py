@@ -63,10 +63,12 @@ def wait_until_ready(
     first_state: list[float] = []
     subscription = None
     if first_states_of is not None:
+        def on_states(_msg: Any) -> None:
+            if not first_state:
+                first_state.append(time.perf_counter())
+
         subscription = node.create_subscription(
-            "sensor_msgs/msg/JointState", f"{first_states_of}/joint_states",
-            lambda _msg: first_state or first_state.append(time.perf_counter()), 10,
-        )
+            "sensor_msgs/msg/JointState", f"{first_states_of}/joint_states", on_states, 10)
     clients = {ns: node.create_client("controller_manager_msgs/srv/ListControllers",
                                       f"{ns}/controller_manager/list_controllers")
                for ns in namespaces}
@@ -98,7 +100,7 @@ def wait_until_ready(
             node.destroy_client(client)
 
 
-def stop(proc: subprocess.Popen[bytes]) -> None:
+def stop(proc: subprocess.Popen[Any]) -> None:
     """Stop a launch with Ctrl-C (SIGINT), killing it if it does not end within 10 s."""
     proc.send_signal(signal.SIGINT)
     try:
