@@ -124,7 +124,7 @@ class GraphView:
 
         # Zenoh's default reply channel holds 256 replies and a joining process blocked on a
         # domain with more tokens (four arms have about 320): a channel room for every token.
-        handler = zenoh.handlers.FifoChannel(_QUERY_REPLY_CAPACITY)
+        handler: Any = zenoh.handlers.FifoChannel(_QUERY_REPLY_CAPACITY)
         replies = session.liveliness().get(self.key_expr, handler, timeout=_QUERY_TIMEOUT_S)
         for reply in replies:
             if reply.ok is not None:
