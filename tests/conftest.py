@@ -1,7 +1,8 @@
 """Test-wide isolation: no test joins a graph that a user's running ar4sim (or ROS 2) has open.
 
 Every test session gets its own ROS domain and its own router port on loopback, set before any
-test imports the graph, and inherited by every process a test starts.
+test imports the graph, and inherited by every process a test starts; the message store's cache
+lives in a folder of the tests' own.
 """
 
 from __future__ import annotations
@@ -26,6 +27,8 @@ os.environ["AR4SIM_ROUTER"] = f"tcp/127.0.0.1:{_free_port()}"
 os.environ.setdefault(
     "AR4SIM_LOG_DIR", str(Path(os.environ.get("TMPDIR", "/tmp")) / "ar4sim-test-log")
 )
+# The message store's cache: a test session never reads or writes the user's.
+os.environ["AR4SIM_CACHE_DIR"] = str(Path(os.environ.get("TMPDIR", "/tmp")) / "ar4sim-test-cache")
 
 
 @pytest.fixture

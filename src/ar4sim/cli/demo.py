@@ -7,7 +7,6 @@ and exits 0.
 from __future__ import annotations
 
 import argparse
-import logging
 import signal
 import sys
 import threading
@@ -35,6 +34,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
 
 def run_demo(args: argparse.Namespace) -> int:
     """Run the demo graph until interrupted; return 0."""
+    import logging
+
     from ar4sim.graph import Context
     from ar4sim.nodes.catalog import default_registry
     from ar4sim.nodes.registry import RunContext

@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import traceback
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -181,6 +180,8 @@ def run_launch(args: argparse.Namespace) -> int:
     except (LaunchError, LaunchCommandError) as exc:
         print(f"[ERROR] [launch]: {exc}", file=sys.stderr)
         if args.debug:
+            import traceback
+
             traceback.print_exc()
         return 1
 

@@ -43,26 +43,57 @@ def installed_version() -> str:
         return "(version unknown: not installed)"
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the top-level parser with every verb registered."""
+class _VersionAction(argparse.Action):
+    """`--version`: print the installed version and exit.
+
+    argparse's own "version" action wants the text when the parser is built; reading the
+    distribution's metadata imports importlib.metadata, a good part of every command's start-up.
+    """
+
+    def __init__(self, option_strings: list[str], dest: str, help: str | None = None) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, help=help)
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: object,
+        option_string: str | None = None,
+    ) -> None:
+        """Print `ar4sim <version>` and end the command with 0."""
+        print(f"ar4sim {installed_version()}")
+        parser.exit()
+
+
+def build_parser(verbs: tuple[str, ...] = VERBS) -> argparse.ArgumentParser:
+    """Return the top-level parser with every verb registered (or those of `verbs`)."""
     parser = argparse.ArgumentParser(
         prog="ar4sim",
         description="The dual-arm Annin AR4 ROS 2 system in MuJoCo, with the ros2 verbs.",
     )
     parser.add_argument(
-        "--version", action="version", version=f"ar4sim {installed_version()}",
-        help="print the version of ar4sim and exit",
+        "--version", action=_VersionAction, help="print the version of ar4sim and exit"
     )
     sub = parser.add_subparsers(dest="verb", metavar="VERB")
-    for verb in VERBS:
+    for verb in verbs:
         importlib.import_module(f"ar4sim.cli.{verb}").register(sub)
     return parser
 
 
+def _verb_module(word: str) -> str | None:
+    """Return the module of the verb `word` names (`record-video`: record_video), else None."""
+    module = word.replace("-", "_")
+    return module if module in VERBS and module.replace("_", "-") == word else None
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code."""
-    parser = build_parser()
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    argv = sys.argv[1:] if argv is None else argv
+    # A command needs only its own verb's parser: the others' modules and their fifty-odd
+    # sub-parsers are built for `--help` and for a mistyped verb, which list them all.
+    verb = _verb_module(argv[0]) if argv else None
+    parser = build_parser(VERBS if verb is None else (verb,))
+    args = parser.parse_args(argv)
     func = getattr(args, "func", None)
     if func is None:
         parser.print_help()

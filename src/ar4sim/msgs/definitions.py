@@ -8,6 +8,7 @@ laid out as rosidl lays them out.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -63,18 +64,47 @@ class ParsedInterfaces:
     origins: dict[str, str] = field(default_factory=dict)
 
 
-def find_interfaces(root: Path) -> list[InterfaceFile]:
-    """Return every ``<pkg>/{msg,srv,action}/<Name>.<kind>`` file under ``root``, sorted."""
+def interface_paths(root: Path) -> list[tuple[str, Path]]:
+    """Return ``(kind, path)`` of every ``<pkg>/<kind>/<Name>.<kind>`` under ``root``, sorted.
+
+    The paths ``root.glob("*/<kind>/*.<kind>")`` gives, kind by kind; listed with scandir, as
+    the store cache lists them on every start-up and glob costs several times as much.
+    """
     if not root.is_dir():
         raise DefinitionError(
             f"interface folder {root} does not exist; it should hold <package>/msg/<Name>.msg, "
             f"<package>/srv/<Name>.srv and <package>/action/<Name>.action files"
         )
-    found = []
+    with os.scandir(root) as entries:
+        packages = [entry.path for entry in entries if _is_dir(entry)]
+    found: list[tuple[str, Path]] = []
     for kind in KINDS:
-        for path in sorted(root.glob(f"*/{kind}/*.{kind}")):
-            name = f"{path.parent.parent.name}/{kind}/{path.stem}"
-            found.append(InterfaceFile(name, kind, path.read_text(encoding="utf-8"), str(path)))
+        paths: list[Path] = []
+        for package in packages:
+            try:
+                files = os.scandir(os.path.join(package, kind))
+            except OSError:  # no such folder, or not a folder: glob skips it too
+                continue
+            with files:
+                paths.extend(Path(f.path) for f in files if f.name.endswith(f".{kind}"))
+        found.extend((kind, path) for path in sorted(paths))
+    return found
+
+
+def _is_dir(entry: os.DirEntry[str]) -> bool:
+    """Tell whether a folder entry is a folder, following links (as glob does)."""
+    try:
+        return entry.is_dir()
+    except OSError:
+        return False
+
+
+def find_interfaces(root: Path) -> list[InterfaceFile]:
+    """Return every ``<pkg>/{msg,srv,action}/<Name>.<kind>`` file under ``root``, sorted."""
+    found = []
+    for kind, path in interface_paths(root):
+        name = f"{path.parent.parent.name}/{kind}/{path.stem}"
+        found.append(InterfaceFile(name, kind, path.read_text(encoding="utf-8"), str(path)))
     return found
 
 

@@ -1,7 +1,8 @@
 """The type store: every ROS 2 Jazzy interface the system uses, with CDR, hashes and wire names.
 
 It is the rosbags ROS 2 Jazzy store plus the interfaces rosbags lacks, which live as .msg, .srv
-and .action files under ``interfaces/`` and are parsed and registered when the store is built.
+and .action files under ``interfaces/`` and are parsed and registered when the store is built
+(or read back from the cache, ``cache.py``, when nothing changed since).
 """
 
 from __future__ import annotations
@@ -18,8 +19,11 @@ import numpy as np
 from rosbags.interfaces import Nodetype
 from rosbags.typesys import Stores, get_typestore
 from rosbags.typesys.base import TypesysError, normalize_fieldname
+from rosbags.typesys.store import Typestore
 
 from . import hashing
+from .cache import StoreCache, StoreData
+from .classes import make_class
 from .definitions import (
     INTERFACES_DIR,
     ParsedInterfaces,
@@ -36,6 +40,7 @@ from .errors import (
     UnknownTypeError,
 )
 from .interface_text import render_definition, render_schema
+from .lazy import LazyMapping
 from .makers import Maker, SlowPath, array_check, compile_maker
 from .names import KINDS, dds_type_name, split_name
 from .values import base_value
@@ -112,34 +117,58 @@ class TypeStore:
 
     def __init__(self, extra_dirs: Sequence[Path] = ()) -> None:
         """Build the Jazzy store, add the bundled interfaces and those under ``extra_dirs``."""
-        self._rb = get_typestore(Stores.ROS2_JAZZY)
-        files = find_interfaces(INTERFACES_DIR)
-        for folder in extra_dirs:
-            files.extend(find_interfaces(Path(folder)))
-        parsed = parse_interfaces(files)
-        check_references(parsed, self._rb.fielddefs)
-        try:
-            self._rb.register(parsed.typesdict)
-        except TypesysError as exc:
-            raise DefinitionError(f"cannot register interface types: {exc}") from exc
+        roots = [INTERFACES_DIR, *(Path(folder) for folder in extra_dirs)]
+        cache = StoreCache(roots)
+        data = cache.load()
+        if data is None:
+            data = self._compute(roots)
+            cache.save(data)
         # The definitions as written, for hashes, field lists and text; rosbags gets its own
-        # copy with unsigned bytes.
-        self._definitions: dict[str, tuple[Any, Any]] = dict(self._rb.fielddefs)
+        # copy with unsigned bytes. Message classes and service and action descriptors are made
+        # on first use: making them all was most of a build, and a command uses a handful.
+        self._definitions: dict[str, tuple[Any, Any]] = data.definitions
+        self._rb = Typestore()
+        self._rb.fielddefs.update(self._definitions)
+        self._rb.types = LazyMapping(  # type: ignore[assignment]
+            self._definitions, functools.partial(make_class, self._definitions)
+        )
         self._use_unsigned_bytes()
         self._plans: dict[str, tuple[_FieldPlan, ...]] = {}
         self._makers: dict[str, Maker | None] = {}
-        self._texts = dict(parsed.texts)
-        self._defaults: dict[str, Mapping[str, Any]] = {**_STORE_DEFAULTS, **parsed.defaults}
-        self._kinds = self._collect_kinds(parsed)
-        self._composites = self._collect_composites(parsed)
+        self._texts = data.texts
+        self._defaults: dict[str, Mapping[str, Any]] = data.defaults
+        self._kinds = data.kinds
+        self._composites = data.composites
         self._listed = tuple(sorted(n for n, k in self._kinds.items() if split_name(n).kind == k))
-        self._hashes = {name: self._compute_hash(name) for name in self._kinds}
-        self._services = {
-            name: self._make_service(name, *parts) for name, parts in parsed.services.items()
-        }
-        self._actions = {
-            name: self._make_action(name, *parts) for name, parts in parsed.actions.items()
-        }
+        self._hashes = data.hashes
+        self._service_parts = data.services
+        self._action_parts = data.actions
+        self._services: Mapping[str, ServiceType] = LazyMapping(data.services, self._service_of)
+        self._actions: Mapping[str, ActionType] = LazyMapping(data.actions, self._action_of)
+
+    def _compute(self, roots: Sequence[Path]) -> StoreData:
+        """Return what a store of the interfaces under ``roots`` holds, parsed and hashed."""
+        rb = get_typestore(Stores.ROS2_JAZZY)
+        parsed = parse_interfaces([item for root in roots for item in find_interfaces(root)])
+        check_references(parsed, rb.fielddefs)
+        try:
+            rb.register(parsed.typesdict)
+        except TypesysError as exc:
+            raise DefinitionError(f"cannot register interface types: {exc}") from exc
+        # The hashes read these two through _struct_fields.
+        self._definitions = dict(rb.fielddefs)
+        self._composites = self._collect_composites(parsed)
+        kinds = self._collect_kinds(parsed)
+        return StoreData(
+            definitions=self._definitions,
+            texts=dict(parsed.texts),
+            defaults={**_STORE_DEFAULTS, **parsed.defaults},
+            services=dict(parsed.services),
+            actions=dict(parsed.actions),
+            kinds=kinds,
+            composites=self._composites,
+            hashes={name: self._compute_hash(name) for name in kinds},
+        )
 
     @property
     def rosbags_typestore(self) -> Any:
@@ -203,6 +232,14 @@ class TypeStore:
     def _compute_hash(self, name: str) -> str:
         """Return the RIHS01 hash of ``name``."""
         return hashing.rihs01(hashing.type_description(name, self._struct_fields))
+
+    def _service_of(self, name: str) -> ServiceType:
+        """Return the descriptor of service ``name``, from its parts' names."""
+        return self._make_service(name, *self._service_parts[name])
+
+    def _action_of(self, name: str) -> ActionType:
+        """Return the descriptor of action ``name``, from its parts' names."""
+        return self._make_action(name, *self._action_parts[name])
 
     def _make_service(self, name: str, request: str, response: str, event: str) -> ServiceType:
         """Return the descriptor of service ``name``."""
