@@ -135,6 +135,8 @@ class Clock:
         self.clock_type = ClockType(clock_type)
         self._override_ns: int | None = None
         self._changed = threading.Condition()
+        self._sleepers = 0
+        """Threads in `sleep_until_ns` on sim time: only they need a notification per tick."""
         self._jump_callbacks: tuple[JumpCallback, ...] = ()
 
     @property
@@ -161,10 +163,15 @@ class Clock:
             raise GraphError(
                 f"only a ROS_TIME clock can follow sim time, not {self.clock_type.name}"
             )
-        previous = self.now_ns()
-        with self._changed:
-            self._override_ns = nanoseconds
-            self._changed.notify_all()
+        # Every sim-time node of a process gets each /clock tick: this runs often, so the
+        # condition is taken only when someone sleeps on it.
+        previous = self._override_ns
+        if previous is None:
+            previous = self.now_ns()
+        self._override_ns = nanoseconds
+        if self._sleepers:
+            with self._changed:
+                self._changed.notify_all()
         for callback in self._jump_callbacks:
             callback(previous, nanoseconds)
 
@@ -199,10 +206,18 @@ class Clock:
             if now >= until_ns:
                 return True
             with self._changed:
-                if self._override_ns is not None:
-                    self._changed.wait(0.1)
-                else:
-                    self._changed.wait(min((until_ns - now) / _NS, 0.1))
+                self._sleepers += 1
+                try:
+                    # Counted first, then looked at again: a tick after this look notifies.
+                    now = self.now_ns()
+                    if now >= until_ns:
+                        return True
+                    if self._override_ns is not None:
+                        self._changed.wait(0.1)
+                    else:
+                        self._changed.wait(min((until_ns - now) / _NS, 0.1))
+                finally:
+                    self._sleepers -= 1
 
     def sleep_for(self, duration: Duration, stop: threading.Event | None = None) -> bool:
         """Block for `duration` of this clock's time; False if `stop` was set first."""

@@ -44,7 +44,7 @@ class Timer:
             with self._lock:
                 self._next_ns = new_ns + self.timer_period_ns
         # Only a due timer wakes the executor: /clock may tick far faster than the period.
-        if self.is_ready():
+        if not self._canceled and new_ns >= self._next_ns:
             self.node._notify(self)
         elif not self.clock.ros_time_is_active:
             self.node._notify(None)  # back on the host's time: the executor recomputes its wait
