@@ -79,6 +79,7 @@ def message_costs() -> dict[str, float]:
     from ar4sim.description.urdf import parse_urdf
     from ar4sim.description.xacro import process_xacro
     from ar4sim.msgs import default_store
+    from ar4sim.nodes.robot_state_publisher.node import tf_message
     from ar4sim.nodes.robot_state_publisher.transforms import JointTransforms
     from ar4sim.packages.index import get_package_share_directory
 
@@ -99,28 +100,14 @@ def message_costs() -> dict[str, float]:
 
     moving = transforms.moving_transforms(dict(zip(names, values, strict=True)))
 
-    def tf_message() -> Any:
-        out = []
-        for t in moving:
-            out.append(store.new(
-                "geometry_msgs/msg/TransformStamped",
-                header=store.new("std_msgs/msg/Header", stamp=stamp, frame_id=t.parent),
-                child_frame_id=t.child,
-                transform=store.new(
-                    "geometry_msgs/msg/Transform",
-                    translation=store.new("geometry_msgs/msg/Vector3", x=t.translation[0],
-                                          y=t.translation[1], z=t.translation[2]),
-                    rotation=store.new("geometry_msgs/msg/Quaternion", x=t.rotation[0],
-                                       y=t.rotation[1], z=t.rotation[2], w=t.rotation[3]),
-                ),
-            ))
-        return store.new("tf2_msgs/msg/TFMessage", transforms=out)
+    def tf() -> Any:
+        return tf_message(store, moving, stamp)
 
     msg = joint_state()
     by_name = dict(zip(names, values, strict=True))
     return {
         "joint_state_new_us": timed(joint_state, 2000),
-        "tf_message_new_us": timed(tf_message, 500),
+        "tf_message_new_us": timed(tf, 500),
         "clock_new_us": timed(lambda: store.new("rosgraph_msgs/msg/Clock", clock=stamp), 5000),
         "joint_state_cdr_us": timed(lambda: store.serialize(msg, "sensor_msgs/msg/JointState"),
                                     2000),

@@ -92,22 +92,7 @@ class RobotStatePublisher:
         self.static_pub.publish(self._tf_message(self.transforms.static_transforms(), stamp))
 
     def _tf_message(self, transforms: list[Transform], stamp: Any) -> Any:
-        store = self.store
-        out = []
-        for t in transforms:
-            out.append(store.new(
-                "geometry_msgs/msg/TransformStamped",
-                header=store.new("std_msgs/msg/Header", stamp=stamp, frame_id=t.parent),
-                child_frame_id=t.child,
-                transform=store.new(
-                    "geometry_msgs/msg/Transform",
-                    translation=store.new("geometry_msgs/msg/Vector3", x=t.translation[0],
-                                          y=t.translation[1], z=t.translation[2]),
-                    rotation=store.new("geometry_msgs/msg/Quaternion", x=t.rotation[0],
-                                       y=t.rotation[1], z=t.rotation[2], w=t.rotation[3]),
-                ),
-            ))
-        return store.new("tf2_msgs/msg/TFMessage", transforms=out)
+        return tf_message(self.store, transforms, stamp)
 
     def _on_joint_states(self, msg: Any) -> None:
         names = list(msg.name)
@@ -139,6 +124,25 @@ class RobotStatePublisher:
             self.description = text
             self._publish_description()
         return SetResult(True)
+
+
+def tf_message(store: Any, transforms: list[Transform], stamp: Any) -> Any:
+    """Return the tf2_msgs/TFMessage of `transforms`, every one stamped `stamp`."""
+    out = []
+    for t in transforms:
+        out.append(store.new(
+            "geometry_msgs/msg/TransformStamped",
+            header=store.new("std_msgs/msg/Header", stamp=stamp, frame_id=t.parent),
+            child_frame_id=t.child,
+            transform=store.new(
+                "geometry_msgs/msg/Transform",
+                translation=store.new("geometry_msgs/msg/Vector3", x=t.translation[0],
+                                      y=t.translation[1], z=t.translation[2]),
+                rotation=store.new("geometry_msgs/msg/Quaternion", x=t.rotation[0],
+                                   y=t.rotation[1], z=t.rotation[2], w=t.rotation[3]),
+            ),
+        ))
+    return store.new("tf2_msgs/msg/TFMessage", transforms=out)
 
 
 def _description_from_file_argument(argv: list[str]) -> str:
