@@ -652,3 +652,15 @@ def test_hashes_agree_with_rosbags_except_where_char_is_involved(store: TypeStor
         "service_msgs/msg/ServiceEventInfo",
         "std_msgs/msg/Char",
     }
+
+
+def test_an_actions_own_services_have_a_definition_too(store: TypeStore) -> None:
+    # SendGoal, GetResult and CancelGoal come from the .action file: request --- response.
+    text = store.definition("control_msgs/action/FollowJointTrajectory_GetResult")
+    request, response = text.split("---\n")
+    assert request.startswith("unique_identifier_msgs/UUID goal_id\n\tuint8[16] uuid")
+    assert response.startswith("int8 status\ncontrol_msgs/action/FollowJointTrajectory_Result")
+    assert "int32 error_code" in response
+    goal = store.definition("control_msgs/action/FollowJointTrajectory_SendGoal")
+    assert "FollowJointTrajectory_Goal goal" in goal.split("---\n")[0]
+    assert goal.split("---\n")[1].startswith("bool accepted")
