@@ -22,6 +22,10 @@ def test_lookup_by_name_follows_entries_that_come_and_go(ctx: Context) -> None:
     node.create_service(TRIGGER, "/many/s7", _noop)
     graph = ctx.graph
     assert graph.wait_for_service("/many/s39", 2.0)
+    # Tokens arrive in any order: the TRIGGER server, declared last, may come after s39.
+    deadline = time.monotonic() + 2.0
+    while len(graph.service_servers("/many/s7")) < 2 and time.monotonic() < deadline:
+        time.sleep(0.01)
     assert [e.node for e in graph.service_servers("/many/s3")] == ["/indexed"]
     assert len(graph.service_servers("/many/s7")) == 2
     assert [e.type_name for e in graph.service_servers("/many/s7", TRIGGER)] == [TRIGGER]

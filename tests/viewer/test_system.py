@@ -42,17 +42,32 @@ def _until(condition: Callable[[], Any], timeout_s: float, what: str, log: Path)
     pytest.fail(f"{what} within {timeout_s} s; launch output:\n{log.read_text()[-3000:]}")
 
 
+def _own_graph() -> dict[str, str]:
+    """Return this environment with a random domain and a free router port on loopback."""
+    import random
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    return {**os.environ, "ROS_DOMAIN_ID": str(random.randint(1, 232)),
+            "AR4SIM_ROUTER": f"tcp/127.0.0.1:{port}"}
+
+
 def test_the_page_during_a_run_shows_both_arms_and_moves_one(
     free_port: int, tmp_path: Path
 ) -> None:
     binary = ensure_chromium()
     log = tmp_path / "launch.log"
+    # A graph of its own, as a user's second terminal meets a fresh system: nothing that the
+    # long test session left on its shared router port weighs on what this test sees.
+    env = _own_graph()
     launch = subprocess.Popen(
         [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "viewer.launch.py",
          f"viewer_port:={free_port}"],
-        stdout=log.open("w"), stderr=subprocess.STDOUT, cwd=REPO, env=dict(os.environ),
+        stdout=log.open("w"), stderr=subprocess.STDOUT, cwd=REPO, env=env,
     )
-    context = Context()
+    context = Context(int(env["ROS_DOMAIN_ID"]), router_endpoint=env["AR4SIM_ROUTER"])
     probe = Node(context, "probe")
     joints: dict[str, float] = {}
     probe.create_subscription(
@@ -88,7 +103,7 @@ def test_the_page_during_a_run_shows_both_arms_and_moves_one(
         # The same run, drawn headless by another process from the world's scene service.
         snapshot = subprocess.run(
             [sys.executable, "-m", "ar4sim", "snapshot", "-o", str(tmp_path / "x.png")],
-            capture_output=True, text=True, timeout=60, cwd=REPO, env=dict(os.environ))
+            capture_output=True, text=True, timeout=60, cwd=REPO, env=env)
         assert snapshot.returncode == 0, snapshot.stderr
         from PIL import Image
 
