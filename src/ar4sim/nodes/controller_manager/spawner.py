@@ -339,8 +339,15 @@ def _take_turn(args: argparse.Namespace, run: RunContext) -> tuple[LoadTurns, in
 
 
 def _namespace(args: argparse.Namespace, argv: Sequence[str]) -> str:
-    """Return the namespace the spawner's node will have: `-n`, else the last `__ns:=`."""
+    """Return the namespace the spawner's node will have: `-n`, else what its ROS args say."""
     if args.namespace:
         return str(args.namespace)
-    remaps = [a.split(":=", 1)[1] for a in argv if a.startswith("__ns:=")]
-    return remaps[-1] if remaps else "/"
+    from ar4sim.graph.errors import GraphError
+    from ar4sim.graph.ros_args import parse_ros_args
+
+    try:
+        ros_args = parse_ros_args(list(argv))
+    except GraphError:
+        return "/"  # the node itself says what is wrong with them
+    node_name = ros_args.remapped_node_name(f"spawner_{args.controller_names[0]}")
+    return ros_args.remapped_namespace("/", node_name)
