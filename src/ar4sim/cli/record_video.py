@@ -109,7 +109,8 @@ class _Drawing:
 
 def _record(args: argparse.Namespace) -> int:
     from ar4sim.sim.render import RenderError, VideoWriter
-    from ar4sim.sim.render_timing import NS_PER_S, frames_at_rate
+    from ar4sim.sim.render_timing import frames_at_rate
+    from ar4sim.sim.world import NS_PER_S
     from ar4sim.viewer.errors import ViewerError
     from ar4sim.viewer.remote_world import RemoteWorld
 

@@ -77,7 +77,7 @@ def world_to_draw(ctx: Context, name: str | None, timeout_s: float | None) -> st
         raise _graph.CommandFailedError(
             _no_world_text(name, world_names(ctx), ctx.domain_id)
         ) from None
-    return choose_world(ctx, name, 0.0)
+    return choose_world(ctx, name)
 
 
 def _no_world_text(name: str | None, running: list[str], domain_id: int) -> str:

@@ -489,12 +489,11 @@ class TypeStore:
         """Return the source text of a type, or text written from its fields when none exists."""
         if name in self._texts:
             return self._texts[name]
-        if name not in self._definitions and name in self._services:
+        if name not in self._definitions and name in self._service_parts:
             # An action's own services (SendGoal, GetResult, CancelGoal) have no file: their
             # request and response, as a .srv file would hold them.
-            parts = self._services[name]
-            return (self._definition_text(parts.request) + "---\n"
-                    + self._definition_text(parts.response))
+            request, response, _event = self._service_parts[name]
+            return self._definition_text(request) + "---\n" + self._definition_text(response)
         consts, fields = self._definitions[name]
         package = split_name(name).package
         lines = [f"{ctype} {cname}={_literal(value)}" for cname, ctype, value in consts]

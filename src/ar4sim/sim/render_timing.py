@@ -12,10 +12,9 @@ from collections.abc import Iterable, Iterator
 from typing import TypeVar
 
 from ar4sim.sim.render import RenderError
+from ar4sim.sim.world import NS_PER_S
 
 T = TypeVar("T")
-
-NS_PER_S = 1_000_000_000
 
 
 def frame_time_ns(start_ns: int, index: int, fps: float) -> int:

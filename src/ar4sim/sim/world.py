@@ -304,7 +304,7 @@ class World:
                     except Exception as exc:  # noqa: BLE001 - a failing hook must not stop it
                         self._hook_failed(entry, HookStage.BEFORE_STEP, exc, errors)
                 run = self._run_length(count - done, before, after, step_ns)
-                mj_step(model, data, nstep=run) if run > 1 else mj_step(model, data)
+                mj_step(model, data, nstep=run)
                 self._steps += run
                 done += run
                 for entry in after:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-import time
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.viewer.errors import ViewerError
@@ -24,27 +23,23 @@ def world_names(context: Context) -> list[str]:
     return sorted(names)
 
 
-def choose_world(context: Context, name: str | None, timeout_s: float) -> str:
-    """Return the world to draw: `name`, else the only one running; raise ViewerError if none."""
-    deadline = time.monotonic() + timeout_s
-    while True:
-        names = world_names(context)
-        if name is not None and name in names:
-            return name
-        if name is None and len(names) == 1:
-            return names[0]
-        if name is None and len(names) > 1:
-            raise ViewerError("several worlds are running (" + ", ".join(names)
-                              + "); choose one with --world")
-        if time.monotonic() >= deadline:
-            running = ", ".join(names) or "none"
-            wanted = f"world '{name}'" if name else "running world"
-            raise ViewerError(
-                f"found no {wanted} within {timeout_s:g} s (worlds offering /world/<name>/scene: "
-                f"{running}); start the system first, e.g. `ar4sim launch annin_ar4_multi_arm "
-                "gazebo.launch.py`, with the same ROS_DOMAIN_ID"
-            )
-        time.sleep(0.1)
+def choose_world(context: Context, name: str | None) -> str:
+    """Return the world to draw of those running now: `name`, else the only one.
+
+    Raise ViewerError where `name` is not running or, without a name, where none or several
+    are (waiting for a world to appear is the caller's: `cli.snapshot.world_to_draw`).
+    """
+    names = world_names(context)
+    if name is not None and name in names:
+        return name
+    if name is None and len(names) == 1:
+        return names[0]
+    if name is None and len(names) > 1:
+        raise ViewerError("several worlds are running (" + ", ".join(names)
+                          + "); choose one with --world")
+    wanted = f"world '{name}'" if name else "running world"
+    raise ViewerError(f"found no {wanted} (worlds offering /world/<name>/scene: "
+                      f"{', '.join(names) or 'none'})")
 
 
 class RemoteWorld:
