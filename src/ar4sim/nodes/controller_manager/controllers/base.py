@@ -7,6 +7,7 @@ controller's thread-safe methods, never by touching its interfaces.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from ar4sim.control.controllers.base import ControllerInterface
@@ -31,6 +32,19 @@ class ControllerNode:
         why = self.controller.set_parameters(values)
         return SetResult(why is None, why or "")
 
+
+    def publish_sample(
+        self, publisher: Any, sample: Callable[[], Any], to_msg: Callable[[Any, Any], Any]
+    ) -> None:
+        """Publish the controller's last `sample()` as `to_msg(store, sample)`, if anyone listens.
+
+        The sample and its message are built only where the topic has a subscriber: most runs
+        have none on a controller's state topics.
+        """
+        if publisher.has_subscribers:
+            taken = sample()
+            if taken is not None:
+                publisher.publish(to_msg(self.store, taken))
 
     def wait_idle(self, timeout_s: float) -> bool:
         """Wait until none of this node's action goals is executing (True when none)."""

@@ -26,15 +26,9 @@ class JointStateBroadcasterNode(ControllerNode):
         controller.on_state = self._publish
 
     def _publish(self) -> None:
-        # Each message is built only where someone subscribes to it.
-        if self._joint_states.has_subscribers:
-            joint_state = self.jsb.joint_state
-            if joint_state is not None:
-                self._joint_states.publish(joint_state_msg(self.store, joint_state))
-        if self._dynamic.has_subscribers:
-            dynamic = self.jsb.dynamic_joint_state
-            if dynamic is not None:
-                self._dynamic.publish(dynamic_joint_state_msg(self.store, dynamic))
+        self.publish_sample(self._joint_states, lambda: self.jsb.joint_state, joint_state_msg)
+        self.publish_sample(self._dynamic, lambda: self.jsb.dynamic_joint_state,
+                            dynamic_joint_state_msg)
 
     def close(self) -> None:
         """Stop publishing from the loop, then destroy the node."""

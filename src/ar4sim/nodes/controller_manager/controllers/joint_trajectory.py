@@ -56,11 +56,7 @@ class JointTrajectoryNode(ControllerNode):
             self.node.get_logger().error(f"trajectory on ~/joint_trajectory ignored: {why}")
 
     def _publish_state(self) -> None:
-        # Built only for someone to read: most runs have no subscriber to the state.
-        if self._state_pub.has_subscribers:
-            sample = self.jtc.state_sample
-            if sample is not None:
-                self._state_pub.publish(controller_state_msg(self.store, sample))
+        self.publish_sample(self._state_pub, lambda: self.jtc.state_sample, controller_state_msg)
 
     def _check(self, goal_msg: Any) -> str | None:
         why = self.jtc.check_goal(trajectory_goal_from_msg(goal_msg))
