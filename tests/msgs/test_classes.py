@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import pickle
-import threading
 
 import pytest
 from rosbags.typesys import Stores, get_typestore
@@ -12,6 +11,8 @@ from rosbags.typesys import Stores, get_typestore
 from ar4sim.msgs import TypeStore, default_store
 from ar4sim.msgs.classes import message_class
 from ar4sim.msgs.definitions import INTERFACES_DIR, find_interfaces, parse_interfaces
+
+from .threads import at_once
 
 
 @pytest.fixture(scope="module")
@@ -47,18 +48,7 @@ def test_stores_share_the_class_of_a_definition(store: TypeStore) -> None:
 
 def test_classes_are_made_once_however_many_threads_ask() -> None:
     definition = ([], [("fresh_field_for_this_test", (1, ("int32", 0)))])
-    made: list[type] = []
-    start = threading.Barrier(8)
-
-    def make() -> None:
-        start.wait()
-        made.append(message_class("ar4sim_testing/msg/OnlyHere", definition))
-
-    threads = [threading.Thread(target=make) for _ in range(8)]
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
+    made = at_once(8, lambda: message_class("ar4sim_testing/msg/OnlyHere", definition))
     assert len(made) == 8 and all(cls is made[0] for cls in made)
 
 

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import pickle
-import threading
 
 import pytest
 
 from ar4sim.msgs.lazy import LazyMapping
+
+from .threads import at_once
 
 
 def _upper(key: str) -> str:
@@ -42,19 +43,8 @@ def test_set_and_delete_behave_as_a_dict() -> None:
 
 
 def test_one_value_however_many_threads_ask() -> None:
-    start = threading.Barrier(8)
-    seen: list[object] = []
     mapping = LazyMapping(["k"], lambda key: object())
-
-    def read() -> None:
-        start.wait()
-        seen.append(mapping["k"])
-
-    threads = [threading.Thread(target=read) for _ in range(8)]
-    for thread in threads:
-        thread.start()
-    for thread in threads:
-        thread.join()
+    seen = at_once(8, lambda: mapping["k"])
     assert len(seen) == 8 and all(value is seen[0] for value in seen)
 
 
