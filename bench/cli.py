@@ -21,14 +21,15 @@ import tempfile
 import time
 from pathlib import Path
 
-from startup import isolate_graph, stop, watch_ready_line  # a sibling, as in rtf.py
+from startup import isolate_graph  # siblings, as in rtf.py
+from system_rig import Launch
 
 RUNS = int(os.environ.get("BENCH_RUNS", "5"))
 GOAL_S = 0.3
 READY_TIMEOUT_S = 90.0
 CALL_TIMEOUT_S = 30.0
 ECHO = [sys.executable, "-m", "ar4sim", "topic", "echo", "/clock", "--once"]
-LAUNCH = [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"]
+LAUNCH = ["annin_ar4_multi_arm", "gazebo.launch.py"]
 
 
 def timed_call(env: dict[str, str]) -> float:
@@ -42,17 +43,6 @@ def timed_call(env: dict[str, str]) -> float:
     return took
 
 
-def wait_for_ready(proc: subprocess.Popen[bytes]) -> None:
-    """Return once the launch has printed its `ready:` line."""
-    seen = watch_ready_line(proc)
-    deadline = time.perf_counter() + READY_TIMEOUT_S
-    while not seen:
-        if proc.poll() is not None or time.perf_counter() > deadline:
-            raise RuntimeError(f"the launch was not ready within {READY_TIMEOUT_S:.0f} s "
-                               f"(exit {proc.poll()})")
-        time.sleep(0.05)
-
-
 def main() -> None:
     isolate_graph()
     with tempfile.TemporaryDirectory(prefix="ar4sim-cli-bench-") as work:
@@ -62,15 +52,11 @@ def main() -> None:
         env.pop("PYTHONDONTWRITEBYTECODE", None)
         uncached = dict(env, AR4SIM_CACHE_DIR="off")
         cached = dict(env, AR4SIM_CACHE_DIR=str(folder / "cache"))
-        proc = subprocess.Popen(LAUNCH, env=uncached, stdin=subprocess.DEVNULL,
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-        try:
-            wait_for_ready(proc)
+        with Launch(LAUNCH, real_time_factor=None, env=uncached) as launch:
+            launch.wait_ready(READY_TIMEOUT_S)
             timed_call(uncached)  # compiles the bytecode the launch did not
             cold = timed_call(cached)
             runs = [timed_call(cached) for _ in range(RUNS)]
-        finally:
-            stop(proc)
     print(json.dumps({"echo_once_s": round(statistics.median(runs), 3),
                       "runs_s": [round(r, 3) for r in runs], "cold_s": round(cold, 3),
                       "goal_s": GOAL_S}))

@@ -15,16 +15,15 @@ from __future__ import annotations
 import json
 import os
 import random
-import signal
 import socket
 import statistics
 import subprocess
-import sys
 import tempfile
-import threading
 import time
 from collections.abc import Sequence
 from typing import Any
+
+from system_rig import Launch  # a sibling; `python bench/startup.py` puts bench/ first
 
 RUNS = int(os.environ.get("BENCH_RUNS", "5"))
 GOAL_S = 2.0
@@ -53,7 +52,7 @@ class NotReadyError(RuntimeError):
 
 
 def wait_until_ready(
-    node: Any, executor: Any, proc: subprocess.Popen[bytes], namespaces: Sequence[str],
+    node: Any, executor: Any, proc: subprocess.Popen[Any], namespaces: Sequence[str],
     first_states_of: str | None = None, timeout_s: float = TIMEOUT_S,
 ) -> float:
     """Return the perf_counter time when every manager in `namespaces` lists CONTROLLERS active.
@@ -100,48 +99,12 @@ def wait_until_ready(
             node.destroy_client(client)
 
 
-def stop(proc: subprocess.Popen[Any]) -> None:
-    """Stop a launch with Ctrl-C (SIGINT), killing it if it does not end within 10 s."""
-    proc.send_signal(signal.SIGINT)
-    try:
-        proc.wait(10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait(5)
-
-
-def watch_ready_line(proc: subprocess.Popen[bytes]) -> list[float]:
-    """Read the launch's output in a thread; the list gets the time its `ready:` line came."""
-    seen: list[float] = []
-
-    def read() -> None:
-        assert proc.stdout is not None
-        for line in proc.stdout:
-            if not seen and b"[launch]: ready:" in line:
-                seen.append(time.perf_counter())
-
-    threading.Thread(target=read, daemon=True).start()
-    return seen
-
-
 def one_run(node: Any, executor: Any) -> tuple[float, float]:
     """Start the launch; return seconds to its ready line and to what a peer sees; Ctrl-C it."""
-    start = time.perf_counter()
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
-        stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-    )
-    try:
-        line_at = watch_ready_line(proc)
-        observed = wait_until_ready(node, executor, proc, NAMESPACES, first_states_of="/left")
-        deadline = time.perf_counter() + TIMEOUT_S
-        while not line_at and time.perf_counter() < deadline and proc.poll() is None:
-            time.sleep(0.01)
-        if not line_at:
-            raise NotReadyError(len(NAMESPACES), len(NAMESPACES), TIMEOUT_S, proc.poll())
-        return line_at[0] - start, observed - start
-    finally:
-        stop(proc)
+    with Launch(["annin_ar4_multi_arm", "gazebo.launch.py"], real_time_factor=None) as launch:
+        observed = wait_until_ready(node, executor, launch.proc, NAMESPACES,
+                                    first_states_of="/left")
+        return launch.wait_ready(TIMEOUT_S), observed - launch.started_at
 
 
 def main() -> None:

@@ -1,9 +1,10 @@
 """What the system benches share: a launch and an arm client as child processes, and /clock.
 
-`Launch` runs `ar4sim launch ARGS` at AR4SIM_RTF=0 and tells when it prints `ready:`;
-`ArmClient` runs `arm_client.py` (arms kept moving through their actions) and reads its report;
-`ClockWatch` samples /clock on a graph node of the bench, and `span` turns samples into
-simulated and wall seconds. Not a bench itself: `make bench` runs it and it prints nothing.
+`Launch` runs `ar4sim launch ARGS` (at AR4SIM_RTF=0 unless told otherwise) and tells when it
+prints `ready:`; `stop` ends it as Ctrl-C would; `ArmClient` runs `arm_client.py` (arms kept
+moving through their actions) and reads its report; `ClockWatch` samples /clock on a graph node
+of the bench, and `span` turns samples into simulated and wall seconds. Not a bench itself
+(`make bench` leaves it out).
 """
 
 from __future__ import annotations
@@ -15,12 +16,10 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import Any
-
-from startup import stop  # a sibling; `python bench/x.py` puts bench/ first
 
 BENCH = Path(__file__).resolve().parent
 READY_LINE = "[launch]: ready:"
@@ -28,6 +27,16 @@ CLIENT_READY_LINE = "client ready"
 CLIENT_REPORT_KEY = "goals_done"
 ClockSample = tuple[float, int]
 """(perf_counter s when it arrived, simulated ns)."""
+
+
+def stop(proc: subprocess.Popen[Any]) -> None:
+    """Stop a launch with Ctrl-C (SIGINT), killing it if it does not end within 10 s."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(5)
 
 
 class LineWatch:
@@ -72,10 +81,17 @@ class LineWatch:
 
 
 class Launch:
-    """`ar4sim launch ARGS` as a child at AR4SIM_RTF=0 (as fast as it goes), output watched."""
+    """`ar4sim launch ARGS` as a child, output watched.
 
-    def __init__(self, args: Sequence[str]) -> None:
-        env = {**os.environ, "AR4SIM_RTF": "0", "PYTHONUNBUFFERED": "1"}
+    At `real_time_factor` (default "0": as fast as it goes; None: the world file's own), in
+    `env` (default: this process's).
+    """
+
+    def __init__(self, args: Sequence[str], real_time_factor: str | None = "0",
+                 env: Mapping[str, str] | None = None) -> None:
+        env = {**(os.environ if env is None else env), "PYTHONUNBUFFERED": "1"}
+        if real_time_factor is not None:
+            env["AR4SIM_RTF"] = real_time_factor
         self.started_at = time.perf_counter()
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "ar4sim", "launch", *args],
