@@ -10,8 +10,6 @@ the launch file starts the spawners in.
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -19,7 +17,7 @@ from typing import Any
 
 import pytest
 
-from .rig import ARM_JOINTS, CONTROLLERS, FJT, NAMESPACES, REPO, graph_env
+from .rig import ARM_JOINTS, CONTROLLERS, FJT, NAMESPACES, System, graph_env
 
 RUNS = 20
 DISCOVERY_S = 3.0
@@ -45,33 +43,6 @@ def peer() -> Iterator[tuple[Any, Any, dict[str, str]]]:
     finally:
         executor.shutdown()
         context.close()
-
-
-def _launch_until_ready(env: dict[str, str]) -> tuple[subprocess.Popen[str], list[str]]:
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "ar4sim", "launch", "annin_ar4_multi_arm", "gazebo.launch.py"],
-        env=env, cwd=REPO, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT, text=True,
-    )
-    assert proc.stdout is not None
-    lines: list[str] = []
-    for line in proc.stdout:
-        lines.append(line)
-        if "[launch]: ready:" in line:
-            return proc, lines
-    proc.wait(10)
-    raise AssertionError("the launch ended without a ready line:\n" + "".join(lines))
-
-
-def _stop(proc: subprocess.Popen[str]) -> None:
-    import signal
-
-    proc.send_signal(signal.SIGINT)
-    try:
-        proc.communicate(timeout=15)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate(timeout=5)
 
 
 def _controller_states(node: Any, namespace: str) -> dict[str, str]:
@@ -119,8 +90,11 @@ def test_ready_line_comes_only_once_both_arms_can_be_driven(
     node, _executor, env = peer
     failures: list[str] = []
     for run in range(RUNS):
-        proc, lines = _launch_until_ready(env)
+        system = System(["annin_ar4_multi_arm", "gazebo.launch.py"], env)
+        system.start()
         try:
+            ready = system.wait_for_line("[launch]: ready:", 60)
+            lines = system.seen
             ready_at = time.monotonic()
             states = {ns: _controller_states(node, ns) for ns in NAMESPACES}
             accepted, code = _left_goal(node)
@@ -134,9 +108,9 @@ def test_ready_line_comes_only_once_both_arms_can_be_driven(
                 failures.append(f"run {run}: goal accepted={accepted} error_code={code}")
             # The line before `ready` says how many started and how many setup tasks remain.
             assert any("started in" in line and "waiting for 8 setup tasks" in line
-                       for line in lines), "".join(lines)
-            assert "8 setup tasks done" in lines[-1], lines[-1]
+                       for line in lines), "\n".join(lines)
+            assert "8 setup tasks done" in ready, ready
             assert time.monotonic() - ready_at < 15
         finally:
-            _stop(proc)
+            system.close()
     assert not failures, "\n".join(failures)
