@@ -18,6 +18,8 @@ from ar4sim.cli._graph import StdoutClosedError, guarded_stdout, stdout_closed
 VERBS: tuple[str, ...] = (
     "launch",
     "run",
+    "python",
+    "env",
     "topic",
     "service",
     "action",
@@ -30,6 +32,10 @@ VERBS: tuple[str, ...] = (
     "record_video",
     "demo",
 )
+
+# Verbs whose standard output is not guarded: a launch routes its own output (its processes'
+# lines) and shuts them down itself; a script run by `python` gets the one python gives it.
+_OWN_STDOUT = ("launch", "python")
 
 
 def installed_version() -> str:
@@ -100,8 +106,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         # Every verb's output goes through the guard: a closed pipe ends the command quietly.
-        # A launch routes its own output (its processes' lines) and shuts them down itself.
-        with guarded_stdout() if args.verb != "launch" else contextlib.nullcontext():
+        with guarded_stdout() if args.verb not in _OWN_STDOUT else contextlib.nullcontext():
             code: int = func(args)
             sys.stdout.flush()
     except KeyboardInterrupt:

@@ -2,7 +2,8 @@
 
 A registered executable runs in this process with a graph Context of its own; SIGINT and
 SIGTERM set its `RunContext.shutdown`, and its return value is the exit code. An executable
-installed in a package's `lib/<package>/` folder replaces this process, as `ros2 run` runs it.
+installed in a package's `lib/<package>/` folder replaces this process, as `ros2 run` runs it
+(a Python one under `ar4sim python`, so that its `import rclpy` is ar4sim's layer).
 """
 
 from __future__ import annotations
@@ -58,18 +59,30 @@ def parse_named_args(words: list[str]) -> dict[str, str]:
 def run_executable(args: argparse.Namespace) -> int:
     """Run the `run` verb; return the executable's exit code."""
     from ar4sim.nodes.catalog import default_registry
-    from ar4sim.nodes.registry import UnknownExecutableError
+    from ar4sim.packages.executables import (
+        command_line,
+        find_installed,
+        unknown_executable_message,
+    )
 
     registry = default_registry()
     try:
         named = parse_named_args(args.named_arg)
-        try:
-            entry = registry.get(args.package, args.executable)
-        except UnknownExecutableError as exc:
-            installed = _installed(args.package, args.executable)
+        if (args.package, args.executable) not in registry:
+            installed = find_installed(args.package, args.executable)
             if installed is None:
-                raise RunCommandError(str(exc)) from exc
-            os.execv(installed, [installed, *args.argv])
+                raise RunCommandError(
+                    unknown_executable_message(
+                        args.package,
+                        args.executable,
+                        registry.executables(args.package),
+                        registry.packages(),
+                    )
+                )
+            command = command_line(installed, list(args.argv))
+            sys.stdout.flush()
+            os.execv(command[0], command)
+        entry = registry.get(args.package, args.executable)
         unknown = sorted(set(named) - set(entry.named_args))
         if unknown:
             raise RunCommandError(
@@ -102,15 +115,3 @@ def _run_registered(main: Main, argv: list[str], named: dict[str, str]) -> int:
             signal.signal(signum, handler)
         graph.close()
 
-
-def _installed(package: str, executable: str) -> str | None:
-    from ar4sim.packages.index import PackageNotFoundError, get_package_prefix
-
-    try:
-        prefix = get_package_prefix(package)
-    except PackageNotFoundError:
-        return None
-    candidate = prefix / "lib" / package / executable
-    if candidate.is_file() and os.access(candidate, os.X_OK):
-        return str(candidate)
-    return None

@@ -44,6 +44,29 @@ def _close_at_exit(ref: weakref.ReferenceType[Context]) -> None:
         context.close()
 
 
+def _close_when_main_ends(ref: weakref.ReferenceType[Context]) -> None:
+    """Close the context when the main thread ends and no thread of the program goes on.
+
+    Zenoh delivers to Python callbacks on threads of its own that are not daemons, so a script
+    that ends without closing its context would wait for them forever (a ROS 2 script that
+    never calls `rclpy.shutdown()` exits). A thread of the program's own that still runs keeps
+    the context open, as it keeps the process alive.
+    """
+    current = threading.current_thread()
+    for thread in threading.enumerate():
+        if thread is current or thread.daemon or thread.name.endswith(_TRANSPORT_THREAD):
+            continue
+        return
+    _close_at_exit(ref)
+
+
+# The name zenoh-python gives the threads that run Python callbacks.
+_TRANSPORT_THREAD = "(pyo3-closure)"
+# Called as the main thread ends, before non-daemon threads are waited for (the hook
+# concurrent.futures uses); private, so looked up with a fallback to plain atexit.
+_register_main_end: Any = getattr(threading, "_register_atexit", None)
+
+
 class Context:
     """One process's session on the graph of a domain.
 
@@ -84,6 +107,11 @@ class Context:
         self.graph.add_listener(self._on_graph_change)
         self.graph.start(self.session, joined=not self.holds_router)
         atexit.register(_close_at_exit, weakref.ref(self))
+        if _register_main_end is not None:
+            try:
+                _register_main_end(_close_when_main_ends, weakref.ref(self))
+            except RuntimeError:  # made while the interpreter shuts down: atexit is enough
+                pass
 
     # -- pieces nodes use ----------------------------------------------------------------------
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import sys
 import threading
 import time
 from typing import Any
@@ -15,6 +16,47 @@ _LEVELS = {
     "error": logging.ERROR,
     "fatal": logging.CRITICAL,
 }
+
+
+_ROS_LEVELS = {"WARNING": "WARN", "CRITICAL": "FATAL"}
+
+
+class RosConsoleHandler(logging.Handler):
+    """Formats records as rcutils' console output and writes them to the current stderr.
+
+    `[INFO] [1702540000.123456789] [left.robot_state_publisher]: message`, written to whatever
+    `sys.stderr` is at that moment, so that inside a launch a node's lines reach its own
+    `[name-N]` output through the thread router.
+    """
+
+    def emit(self, record: logging.LogRecord) -> None:
+        """Write one record."""
+        try:
+            level = _ROS_LEVELS.get(record.levelname, record.levelname)
+            name = record.name.removeprefix("ar4sim.")
+            stamp = f"{time.time():.9f}"
+            message = record.getMessage()
+            if record.exc_info:
+                message += "\n" + logging.Formatter().formatException(record.exc_info)
+            sys.stderr.write(f"[{level}] [{stamp}] [{name}]: {message}\n")
+        except Exception:  # a log line must never take a node down
+            self.handleError(record)
+
+
+def add_console_handler(level: int = logging.INFO) -> RosConsoleHandler | None:
+    """Print `ar4sim.*` records at `level` and above, ROS-style; return the handler added.
+
+    Nothing is added (None) where the `ar4sim` logger already has a handler: the user's own
+    configuration, or an outer caller's, wins.
+    """
+    logger = logging.getLogger("ar4sim")
+    if logger.handlers:
+        return None
+    handler = RosConsoleHandler()
+    logger.addHandler(handler)
+    if logger.level == logging.NOTSET or logger.level > level:
+        logger.setLevel(level)
+    return handler
 
 
 def logger_name(fq_node_name: str) -> str:

@@ -4,11 +4,12 @@ Building a store parses every interface file, asks rosbags for its Jazzy tables 
 type; a command that prints one message would spend most of its start-up doing so. All of it
 depends only on its inputs, so it is kept in the user's cache folder (``$XDG_CACHE_HOME/ar4sim``,
 else ``~/.cache/ar4sim``; ``AR4SIM_CACHE_DIR`` moves it, ``AR4SIM_CACHE_DIR=off`` turns it off),
-one file per set of interface folders, with a fingerprint of every input: Python, ar4sim's
-version and the code of ``ar4sim.msgs``, rosbags' code (any install or upgrade rewrites it), and
-the name and content of every interface file. A file whose fingerprint differs, or that cannot
-be read, is ignored and written anew; a write goes to a temporary file first and is renamed into
-place, so processes that build at once never see half a file.
+one file per set of interface folders (and of users' package folders), with a fingerprint of
+every input: Python, ar4sim's version and the code of ``ar4sim.msgs``, rosbags' code (any
+install or upgrade rewrites it), and the name and content of every interface file. A file whose
+fingerprint differs, or that cannot be read, is ignored and written anew; a write goes to a
+temporary file first and is renamed into place, so processes that build at once never see half
+a file.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from typing import Any
 
 import ar4sim
 
-from .definitions import interface_paths
+from .definitions import interface_paths, package_interface_paths
 from .errors import DefinitionError
 
 #: Names the cache folder; ``off`` turns the cache off.
@@ -89,16 +90,23 @@ def cache_folder(environ: Mapping[str, str] = os.environ) -> Path | None:
 class StoreCache:
     """The cache file of one set of interface folders: load it if it is current, save it."""
 
-    def __init__(self, roots: Sequence[Path], folder: Path | None = None) -> None:
-        """Find the file for ``roots`` in ``folder`` (default: :func:`cache_folder`)."""
+    def __init__(
+        self, roots: Sequence[Path], folder: Path | None = None, packages: Sequence[Path] = ()
+    ) -> None:
+        """Find the file for ``roots`` and package folders ``packages`` in ``folder``.
+
+        ``folder`` defaults to :func:`cache_folder`.
+        """
         folder = cache_folder() if folder is None else folder
         self.path: Path | None = None
         self._fingerprint: str | None = None
         self._roots: list[Path] = []
+        self._packages: list[Path] = []
         if folder is None:
             return
         try:
             self._roots = [root.resolve() for root in roots]
+            self._packages = [package.resolve() for package in packages]
         except (OSError, RuntimeError):  # a link loop: the build reports the folder, uncached
             return
         self._fingerprint = self._current()
@@ -106,14 +114,17 @@ class StoreCache:
             return
         # One file per interface set, Python and environment, so that two virtual environments
         # (or two checkouts) do not overwrite each other's file at every start.
-        where = "\0".join([sys.prefix, sys.implementation.cache_tag, *map(str, self._roots)])
+        where = "\0".join(
+            [sys.prefix, sys.implementation.cache_tag, *map(str, self._roots)]
+            + [f"package\0{package}" for package in self._packages]
+        )
         key = hashlib.sha256(where.encode()).hexdigest()[:20]
         self.path = folder / f"store-{key}.pickle"
 
     def _current(self) -> str | None:
         """Return the fingerprint of the inputs as they are now, None where one is unreadable."""
         try:
-            return _fingerprint(self._roots)
+            return _fingerprint(self._roots, self._packages)
         except (OSError, DefinitionError):
             # A folder that cannot be listed or read: the build reports it, uncached.
             return None
@@ -165,17 +176,19 @@ class StoreCache:
                     os.unlink(temp)
 
 
-def _fingerprint(roots: Sequence[Path]) -> str:
-    """Return the hash of every input of a store built from ``roots``."""
+def _fingerprint(roots: Sequence[Path], packages: Sequence[Path] = ()) -> str:
+    """Return the hash of every input of a store built from ``roots`` and ``packages``."""
     digest = hashlib.sha256()
     for part in (str(_FORMAT), sys.version, sys.implementation.cache_tag, ar4sim.__version__):
         digest.update(part.encode() + b"\0")
     for code in _code_files():
         stat = os.stat(code)
         digest.update(f"{code}\0{stat.st_size}\0{stat.st_mtime_ns}\0".encode())
-    for root in roots:
-        digest.update(f"root\0{root}\0".encode())
-        for _, path in interface_paths(root):
+    listed = [(f"root\0{root}", interface_paths(root)) for root in roots]
+    listed += [(f"package\0{package}", package_interface_paths([package])) for package in packages]
+    for where, paths in listed:
+        digest.update(f"{where}\0".encode())
+        for _, path in paths:
             # Contents, not times: a file rewritten within one tick of the clock keeps its time.
             content = path.read_bytes()
             digest.update(f"{path}\0{len(content)}\0".encode() + content)

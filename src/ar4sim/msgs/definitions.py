@@ -77,10 +77,20 @@ def interface_paths(root: Path) -> list[tuple[str, Path]]:
         )
     with os.scandir(root) as entries:
         packages = [entry.path for entry in entries if _is_dir(entry)]
+    return package_interface_paths(packages)
+
+
+def package_interface_paths(packages: Iterable[str | Path]) -> list[tuple[str, Path]]:
+    """Return ``(kind, path)`` of every ``<kind>/<Name>.<kind>`` in the package folders, sorted.
+
+    Kind by kind, as :func:`interface_paths` orders them; a package folder without such
+    files (or that is missing) adds none.
+    """
+    folders = [os.fspath(package) for package in packages]
     found: list[tuple[str, Path]] = []
     for kind in KINDS:
         paths: list[Path] = []
-        for package in packages:
+        for package in folders:
             try:
                 files = os.scandir(os.path.join(package, kind))
             except OSError:  # no such folder, or not a folder: glob skips it too
@@ -101,8 +111,13 @@ def _is_dir(entry: os.DirEntry[str]) -> bool:
 
 def find_interfaces(root: Path) -> list[InterfaceFile]:
     """Return every ``<pkg>/{msg,srv,action}/<Name>.<kind>`` file under ``root``, sorted."""
+    return read_interfaces(interface_paths(root))
+
+
+def read_interfaces(paths: Iterable[tuple[str, Path]]) -> list[InterfaceFile]:
+    """Return the definition file of each ``(kind, path)``, named by its package folder."""
     found = []
-    for kind, path in interface_paths(root):
+    for kind, path in paths:
         name = f"{path.parent.parent.name}/{kind}/{path.stem}"
         found.append(InterfaceFile(name, kind, path.read_text(encoding="utf-8"), str(path)))
     return found

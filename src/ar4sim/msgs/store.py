@@ -2,7 +2,9 @@
 
 It is the rosbags ROS 2 Jazzy store plus the interfaces rosbags lacks, which live as .msg, .srv
 and .action files under ``interfaces/`` and are parsed and registered when the store is built
-(or read back from the cache, ``cache.py``, when nothing changed since).
+(or read back from the cache, ``cache.py``, when nothing changed since). The default store also
+holds the interfaces of users' packages on ``AMENT_PREFIX_PATH`` (``share/<pkg>/msg`` and so on)
+whose package the store does not already have.
 """
 
 from __future__ import annotations
@@ -10,6 +12,8 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import functools
+import os
+import sys
 import threading
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -29,7 +33,9 @@ from .definitions import (
     ParsedInterfaces,
     check_references,
     find_interfaces,
+    package_interface_paths,
     parse_interfaces,
+    read_interfaces,
 )
 from .descriptors import ActionType, ServiceType
 from .errors import (
@@ -115,13 +121,18 @@ class TypeStore:
     (``std_msgs/msg/String``); :meth:`resolve_name` also accepts ``std_msgs/String``.
     """
 
-    def __init__(self, extra_dirs: Sequence[Path] = ()) -> None:
-        """Build the Jazzy store, add the bundled interfaces and those under ``extra_dirs``."""
+    def __init__(self, extra_dirs: Sequence[Path] = (), packages: Sequence[Path] = ()) -> None:
+        """Build the Jazzy store, add the bundled interfaces and those under ``extra_dirs``.
+
+        ``extra_dirs`` hold ``<pkg>/msg/<Name>.msg`` (and srv, action) files; ``packages`` are
+        package folders themselves (``share/<pkg>``, holding ``msg/<Name>.msg`` …).
+        """
         roots = [INTERFACES_DIR, *(Path(folder) for folder in extra_dirs)]
-        cache = StoreCache(roots)
+        package_dirs = [Path(folder) for folder in packages]
+        cache = StoreCache(roots, packages=package_dirs)
         data = cache.load()
         if data is None:
-            data = self._compute(roots)
+            data = self._compute(roots, package_dirs)
             cache.save(data)
         # The definitions as written, for hashes, field lists and text; rosbags gets its own
         # copy with unsigned bytes. Message classes and service and action descriptors are made
@@ -146,10 +157,12 @@ class TypeStore:
         self._services: Mapping[str, ServiceType] = LazyMapping(data.services, self._service_of)
         self._actions: Mapping[str, ActionType] = LazyMapping(data.actions, self._action_of)
 
-    def _compute(self, roots: Sequence[Path]) -> StoreData:
-        """Return what a store of the interfaces under ``roots`` holds, parsed and hashed."""
+    def _compute(self, roots: Sequence[Path], packages: Sequence[Path] = ()) -> StoreData:
+        """Return what a store of the interfaces under ``roots`` and in ``packages`` holds."""
         rb = get_typestore(Stores.ROS2_JAZZY)
-        parsed = parse_interfaces([item for root in roots for item in find_interfaces(root)])
+        files = [item for root in roots for item in find_interfaces(root)]
+        files += read_interfaces(package_interface_paths(packages))
+        parsed = parse_interfaces(files)
         check_references(parsed, rb.fielddefs)
         try:
             rb.register(parsed.typesdict)
@@ -818,10 +831,68 @@ def _type_spelling(desc: Any, package: str) -> str:
     return spelt + suffix
 
 
+def user_interface_packages(
+    known: set[str], environ: Mapping[str, str] | None = None
+) -> list[Path]:
+    """Return the package folders with interfaces under the prefixes of ``AMENT_PREFIX_PATH``.
+
+    ``<prefix>/share/<pkg>`` counts where it holds a ``msg``, ``srv`` or ``action`` folder and
+    ``pkg`` is not in ``known`` (the store's own packages: a ROS 2 install on the path brings
+    its own copy of those, which must neither clash with the store's nor slow it). The first
+    prefix holding a package wins, as ROS 2 overlays do.
+    """
+    env = os.environ if environ is None else environ
+    found: dict[str, Path] = {}
+    for prefix in env.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        if not prefix:
+            continue
+        try:
+            with os.scandir(os.path.join(prefix, "share")) as entries:
+                candidates = [e for e in entries if e.name not in known and e.name not in found]
+        except OSError:  # no share folder: nothing of this prefix to add
+            continue
+        for entry in candidates:
+            if _has_interface_folder(entry.path):
+                found[entry.name] = Path(entry.path)
+    return [found[name] for name in sorted(found)]
+
+
+def _has_interface_folder(package: str) -> bool:
+    """Tell whether a package folder holds a ``msg``, ``srv`` or ``action`` folder."""
+    try:
+        with os.scandir(package) as entries:
+            return any(e.name in KINDS and e.is_dir() for e in entries)
+    except OSError:  # not a folder, or unreadable
+        return False
+
+
+def _package_names(store: TypeStore) -> set[str]:
+    """Return the packages of which ``store`` holds types."""
+    return {split_name(name).package for name in store.names()}
+
+
 @functools.lru_cache(maxsize=1)
 def _bundled_store() -> TypeStore:
-    """Build the store of bundled interfaces (once; the result is cached)."""
-    return TypeStore()
+    """Build the default store (once; the result is cached).
+
+    The bundled interfaces, and those of users' packages on ``AMENT_PREFIX_PATH``. Definitions
+    there that do not build (a bad file, a type nobody defines) are left out with a warning on
+    stderr: a user's broken package must not stop every command.
+    """
+    bundled = TypeStore()
+    users = user_interface_packages(_package_names(bundled))
+    if not users:
+        return bundled
+    try:
+        return TypeStore(packages=users)
+    except DefinitionError as exc:
+        where = ", ".join(str(folder) for folder in users)
+        print(
+            f"ar4sim: the interfaces of the packages {where} (on AMENT_PREFIX_PATH) are left "
+            f"out of the message store: {exc}",
+            file=sys.stderr,
+        )
+        return bundled
 
 
 # Two threads asking at start-up must get one store, or their message classes would differ.
@@ -829,6 +900,6 @@ _BUILD_LOCK = threading.Lock()
 
 
 def default_store() -> TypeStore:
-    """Return the process-wide store of bundled interfaces, built on first use."""
+    """Return the process-wide store (bundled and users' interfaces), built on first use."""
     with _BUILD_LOCK:
         return _bundled_store()

@@ -5,12 +5,12 @@ The node's command line is built the way launch_ros builds it:
 --params-file FILE … -r FROM:=TO …`, where each parameters dict becomes a temporary YAML file
 keyed by the node's full name (or `/**`). A registered executable runs embedded (a thread of the
 launch's process, sharing its graph) unless the launch runs with `--processes`; an unregistered
-one runs from `<prefix>/lib/<package>/<executable>` as an OS process.
+one runs from `<prefix>/lib/<package>/<executable>` as an OS process (a Python one under
+`ar4sim python`, with the rclpy layer).
 """
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING, Any
@@ -251,7 +251,7 @@ class Node(ExecuteProcess):
                 f"{where}: <arg> children are handed to registered executables only, and "
                 f"'{executable}' of package '{package}' is not registered"
             )
-        return [self._find_installed(context, package, executable, where), *argv]
+        return self._installed_command(context, package, executable, where, argv)
 
     def _check_named_args(self, entry: Executable, where: str) -> None:
         unknown = sorted(set(self.resolved_named_args) - set(entry.named_args))
@@ -264,26 +264,29 @@ class Node(ExecuteProcess):
                 f"{', '.join(unknown)}; it accepts: {accepted}"
             )
 
-    def _find_installed(
-        self, context: LaunchContext, package: str, executable: str, where: str
-    ) -> str:
-        from ar4sim.packages.index import PackageNotFoundError, get_package_prefix
+    def _installed_command(
+        self, context: LaunchContext, package: str, executable: str, where: str, argv: list[str]
+    ) -> list[str]:
+        """Return the command line of `lib/<package>/<executable>`, or raise listing the offer."""
+        from ar4sim.packages.executables import (
+            command_line,
+            find_installed,
+            unknown_executable_message,
+        )
 
         assert context.runtime is not None
+        installed = find_installed(package, executable, context.environment)
+        if installed is not None:
+            return command_line(installed, argv)
         registry = context.runtime.registry
-        try:
-            prefix = get_package_prefix(package, context.environment)
-        except PackageNotFoundError:
-            prefix = None
-        if prefix is not None:
-            candidate = prefix / "lib" / package / executable
-            if candidate.is_file() and os.access(candidate, os.X_OK):
-                return str(candidate)
-        try:
-            registry.get(package, executable)
-        except LookupError as exc:
-            raise NodeResolutionError(f"{where}: {exc}") from exc
-        raise NodeResolutionError(f"{where}: executable '{executable}' of '{package}' not found")
+        message = unknown_executable_message(
+            package,
+            executable,
+            registry.executables(package),
+            registry.packages(),
+            context.environment,
+        )
+        raise NodeResolutionError(f"{where}: {message}")
 
     def _parameter_arguments(self, context: LaunchContext) -> list[str]:
         from ar4sim.launch.launch_ros.parameter_descriptions.parameter_file import ParameterFile

@@ -1,0 +1,1 @@
+"""Internals of the rclpy-compatible layer: the boundary to message conversion."""
