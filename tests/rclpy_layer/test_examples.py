@@ -5,11 +5,9 @@ the `ar4sim` verbs on one graph, as the ROS 2 tutorials' nodes meet each other a
 from __future__ import annotations
 
 import json
-import queue
 import signal
 import subprocess
 import sys
-import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -21,7 +19,7 @@ import yaml
 from ar4sim.description.kinematics import KinematicTree
 from ar4sim.graph import Context, Node, QoSProfile, ReliabilityPolicy
 from system.checks import robot_description, transform_matrix
-from system.rig import ARM_JOINTS, positions, start_system
+from system.rig import ARM_JOINTS, PrintedLines, positions, start_system
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples" / "rclpy"
@@ -36,40 +34,17 @@ class Example:
             self.argv, cwd=REPO, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT, text=True, env=env,
         )
-        self.lines: queue.Queue[str] = queue.Queue()
-        self.seen: list[str] = []
-        stream = self.proc.stdout
-        assert stream is not None
-
-        def pump() -> None:
-            for line in stream:
-                self.lines.put(line.rstrip("\n"))
-
-        self._pump = threading.Thread(target=pump, daemon=True)
-        self._pump.start()
+        self.printed = PrintedLines(self.proc, " ".join(self.argv[3:]))
+        self.lines = self.printed.lines
+        self.seen = self.printed.seen
 
     def output(self) -> str:
-        while not self.lines.empty():
-            self.seen.append(self.lines.get_nowait())
-        return "\n".join(self.seen)
+        """Return everything the script printed so far."""
+        return self.printed.output()
 
     def wait_for(self, text: str, timeout_s: float = 20.0) -> str:
         """Return the first printed line holding `text`; fail if none comes in time."""
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            try:
-                line = self.lines.get(timeout=0.1)
-            except queue.Empty:
-                if self.proc.poll() is not None and self.lines.empty():
-                    break
-                continue
-            self.seen.append(line)
-            if text in line:
-                return line
-        raise AssertionError(
-            f"{' '.join(self.argv[3:])} did not print {text!r} within {timeout_s} s "
-            f"(exit code {self.proc.poll()}); it printed:\n{self.output()}"
-        )
+        return self.printed.wait_for_line(text, timeout_s)
 
     def finish(self, timeout_s: float = 20.0) -> int:
         """Return the exit code once the script ends by itself."""
@@ -78,7 +53,7 @@ class Example:
         except subprocess.TimeoutExpired:
             self.proc.kill()
             raise AssertionError(f"still running after {timeout_s} s:\n{self.output()}") from None
-        self._pump.join(5)
+        self.printed.join(5)
         return code
 
     def interrupt(self) -> int:

@@ -18,7 +18,7 @@ import threading
 import time
 from collections.abc import Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -119,6 +119,53 @@ class Result:
         return message
 
 
+class PrintedLines:
+    """What a process prints on its stdout (stderr joined to it), line by line, read in a thread."""
+
+    def __init__(self, proc: subprocess.Popen[str], who: str) -> None:
+        self.proc = proc
+        self.who = who
+        self.lines: queue.Queue[str] = queue.Queue()
+        self.seen: list[str] = []
+        stream = proc.stdout
+        assert stream is not None
+
+        def pump() -> None:
+            for line in stream:
+                self.lines.put(line.rstrip("\n"))
+
+        self._pump = threading.Thread(target=pump, daemon=True)
+        self._pump.start()
+
+    def output(self) -> str:
+        """Return everything printed so far."""
+        while not self.lines.empty():
+            self.seen.append(self.lines.get_nowait())
+        return "\n".join(self.seen)
+
+    def wait_for_line(self, text: str, timeout_s: float) -> str:
+        """Return the first printed line holding `text`; fail if it does not come in time."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            try:
+                line = self.lines.get(timeout=0.1)
+            except queue.Empty:
+                if self.proc.poll() is not None and self.lines.empty():
+                    break
+                continue
+            self.seen.append(line)
+            if text in line:
+                return line
+        raise AssertionError(
+            f"{self.who} did not print {text!r} within {timeout_s} s "
+            f"(exit code {self.proc.poll()}); it printed:\n" + self.output()
+        )
+
+    def join(self, timeout_s: float = 5.0) -> None:
+        """Wait for the reading thread to reach the end of the output."""
+        self._pump.join(timeout_s)
+
+
 @dataclass
 class System:
     """One `ar4sim launch` process and the graph it runs on."""
@@ -126,9 +173,7 @@ class System:
     launch_args: list[str]
     env: dict[str, str]
     proc: subprocess.Popen[str] | None = None
-    lines: queue.Queue[str] = field(default_factory=queue.Queue)
-    seen: list[str] = field(default_factory=list)
-    _pump: threading.Thread | None = None
+    printed: PrintedLines | None = None
 
     def start(self) -> None:
         """Start the launch in a session of its own, so every process it makes can be found."""
@@ -142,40 +187,21 @@ class System:
             text=True,
             start_new_session=True,
         )
-        stream = self.proc.stdout
-        assert stream is not None
+        self.printed = PrintedLines(self.proc, "the launch")
 
-        def pump() -> None:
-            for line in stream:
-                self.lines.put(line.rstrip("\n"))
-
-        self._pump = threading.Thread(target=pump, daemon=True)
-        self._pump.start()
+    @property
+    def seen(self) -> list[str]:
+        """Return the lines read so far by `wait_for_line` and `output`."""
+        return self.printed.seen if self.printed is not None else []
 
     def output(self) -> str:
         """Return everything the launch printed so far."""
-        while not self.lines.empty():
-            self.seen.append(self.lines.get_nowait())
-        return "\n".join(self.seen)
+        return self.printed.output() if self.printed is not None else ""
 
     def wait_for_line(self, text: str, timeout_s: float) -> str:
         """Return the first printed line holding `text`; fail if it does not come in time."""
-        assert self.proc is not None
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            try:
-                line = self.lines.get(timeout=0.1)
-            except queue.Empty:
-                if self.proc.poll() is not None:
-                    break
-                continue
-            self.seen.append(line)
-            if text in line:
-                return line
-        raise AssertionError(
-            f"the launch did not print {text!r} within {timeout_s} s "
-            f"(exit code {self.proc.poll()}); it printed:\n" + self.output()
-        )
+        assert self.printed is not None
+        return self.printed.wait_for_line(text, timeout_s)
 
     def wait_until_controllers_active(self, timeout_s: float = 40.0) -> None:
         """Wait until all three controllers are active in both namespaces."""
@@ -236,8 +262,8 @@ class System:
                 os.killpg(self.proc.pid, signal.SIGKILL)
                 self.proc.wait(5)
         elapsed = time.monotonic() - start
-        if self._pump is not None:
-            self._pump.join(5)
+        if self.printed is not None:
+            self.printed.join(5)
         return elapsed
 
     def leftovers(self) -> list[str]:

@@ -13,15 +13,9 @@ from typing import Any
 import yaml
 
 from ar4sim.graph.parameters import Parameter as GraphParameter
+from ar4sim.graph.parameters import ParameterError
 from ar4sim.graph.parameters import ParameterType as GraphParameterType
 
-_ELEMENT_TYPES = (
-    ("BYTE_ARRAY", bytes),
-    ("BOOL_ARRAY", bool),
-    ("INTEGER_ARRAY", int),
-    ("DOUBLE_ARRAY", float),
-    ("STRING_ARRAY", str),
-)
 _VALUE_FIELDS = {
     1: "bool_value",
     2: "integer_value",
@@ -61,21 +55,18 @@ class Parameter:
         @classmethod
         def from_parameter_value(cls, parameter_value: Any) -> Parameter.Type:
             """Return the type of a Python value; TypeError when it has none."""
-            if parameter_value is None:
-                return cls.NOT_SET
-            for scalar, name in ((bool, "BOOL"), (int, "INTEGER"), (float, "DOUBLE"),
-                                 (str, "STRING")):  # fmt: skip
-                if isinstance(parameter_value, scalar):
-                    return cls[name]
-            if isinstance(parameter_value, (list, tuple, array.array)):
-                for name, element in _ELEMENT_TYPES:
-                    if all(isinstance(v, element) for v in parameter_value):
-                        return cls[name]
+            # The graph's inference (the one every node's parameters use), with rclpy's errors.
+            try:
+                return cls(int(GraphParameterType.from_value(parameter_value)))
+            except ParameterError:
+                if isinstance(parameter_value, (list, tuple, array.array)):
+                    raise TypeError(
+                        "The given value is not a list of one of the allowed types"
+                        f" '{parameter_value}'."
+                    ) from None
                 raise TypeError(
-                    "The given value is not a list of one of the allowed types"
-                    f" '{parameter_value}'."
-                )
-            raise TypeError(f"The given value is not one of the allowed types '{parameter_value}'.")
+                    f"The given value is not one of the allowed types '{parameter_value}'."
+                ) from None
 
         def check(self, parameter_value: Any) -> bool:
             """Return whether `parameter_value` is a value of this type."""

@@ -12,11 +12,11 @@ from typing import Any
 from ar4sim.rclpy.rosidl import (
     from_store,
     from_store_function,
-    interface_class,
     to_store,
     to_store_function,
     type_name_of,
 )
+from ar4sim.rclpy.rosidl import interface_class as _interface_class
 
 __all__ = [
     "check_instance",
@@ -27,6 +27,14 @@ __all__ = [
     "to_store_function",
     "type_name_of",
 ]
+
+
+def interface_class(name: str) -> Any:
+    """Return the rosidl-style class of full type name `name` (default store).
+
+    Typed as Any: callers build messages of it and read their fields.
+    """
+    return _interface_class(name)
 
 
 def check_instance(msg: Any, cls: Any, what: str) -> None:
