@@ -73,6 +73,7 @@ class NodeLogger:
         self._lock = threading.Lock()
         self._once: set[tuple[str, str]] = set()
         self._last: dict[tuple[str, str], float] = {}
+        self._skipped: set[tuple[str, str]] = set()
 
     def get_child(self, suffix: str) -> NodeLogger:
         """Return the logger `name.suffix`."""
@@ -107,6 +108,9 @@ class NodeLogger:
                     self._last[key] = now
                     if last is None and skip_first:
                         return False
+                elif skip_first and key not in self._skipped:
+                    self._skipped.add(key)  # the first call of this statement is not logged
+                    return False
         self._logger.log(level, message, exc_info=exc_info, stacklevel=3)
         return True
 
