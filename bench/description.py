@@ -48,7 +48,7 @@ def main() -> None:
     xacro_in_process_s = median_s(lambda: process_xacro(urdf_file, args))
     left = process_xacro(urdf_file, args)
     right = process_xacro(urdf_file, args | {"namespace": "/right"})
-    srdf = process_xacro(srdf_file, {"ar_model": "mk3"})
+    srdf = process_xacro(srdf_file, {"name": "mk3"})
 
     def build_two() -> tuple[mujoco.MjSpec, mujoco.MjModel, mujoco.MjData]:
         spec = mujoco.MjSpec()

@@ -28,6 +28,14 @@ def test_gz_args_of_the_seed() -> None:
     assert not paused.run and paused.world_file == "world.sdf"
 
 
+def test_a_physics_engine_is_taken_and_named() -> None:
+    # The one-arm upstream launch asks for Bullet; the world steps with MuJoCo all the same.
+    options = parse_gz_args(["-r", "-v", "4", "--physics-engine",
+                             "gz-physics-bullet-featherstone-plugin", "empty.world"])
+    assert options.physics_engine == "gz-physics-bullet-featherstone-plugin"
+    assert options.world_file == "empty.world" and options.run
+
+
 @pytest.mark.parametrize(("argv", "message"), [
     (["-g"], "GUI only"),
     (["-v", "9"], "invalid choice"),

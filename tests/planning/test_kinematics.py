@@ -34,7 +34,7 @@ def robot(model: str = "mk3") -> tuple[UrdfModel, SemanticModel]:
     srdf = get_package_share_directory("annin_ar4_moveit_config") / "srdf" / "ar.srdf.xacro"
     return (
         parse_urdf(process_xacro(urdf, {"ar_model": model})),
-        parse_srdf(process_xacro(srdf, {"ar_model": model})),
+        parse_srdf(process_xacro(srdf, {"name": model})),
     )
 
 

@@ -10,14 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from ar4sim.packages.index import get_package_share_directory
 from ar4sim.planning.collision import AllowedCollisionMatrix
 from ar4sim.planning.objects import CollisionObject, PlanningSceneError, Shape
 from ar4sim.planning.scene import PlanningScene
 from ar4sim.sim.pose import Pose
-from description.ar4_files import gazebo_urdf, srdf
+from description.ar4_files import gazebo_urdf, moveit_parameters, srdf
 
 HOME = [0.0] * 6
 FOLDED = [0.0, 1.5, 0.9, 0.0, 0.0, 0.0]  # the forearm swung back onto the upper arm
@@ -222,8 +221,7 @@ def test_a_validity_checker_is_a_snapshot_of_the_scene(scene: PlanningScene) -> 
 
 
 def test_group_bounds_come_from_the_urdf_narrowed_by_joint_limits_yaml() -> None:
-    path = get_package_share_directory("annin_ar4_moveit_config") / "config" / "joint_limits.yaml"
-    limits = yaml.safe_load(path.read_text())
+    limits = moveit_parameters("joint_limits.yaml")["robot_description_planning"]
     s = PlanningScene(gazebo_urdf(), srdf(), joint_limits=limits)
     assert s.group_joints == tuple(f"joint_{i}" for i in range(1, 7))
     joint_2 = s.bounds[1]

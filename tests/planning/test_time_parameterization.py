@@ -7,7 +7,6 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
-import yaml
 
 from ar4sim.description.urdf import UrdfModel, parse_urdf
 from ar4sim.description.xacro import process_xacro
@@ -23,6 +22,7 @@ from ar4sim.planning.time_parameterization import (
     motion_limits,
     scaling_factor,
 )
+from description.ar4_files import moveit_parameters
 
 ARM = tuple(f"joint_{i}" for i in range(1, 7))
 PATH = [
@@ -41,8 +41,8 @@ def urdf() -> UrdfModel:
 
 @lru_cache(maxsize=1)
 def joint_limits() -> dict[str, object]:
-    path = get_package_share_directory("annin_ar4_moveit_config") / "config" / "joint_limits.yaml"
-    data: dict[str, object] = yaml.safe_load(path.read_text())["joint_limits"]
+    data: dict[str, object] = moveit_parameters(
+        "joint_limits.yaml")["robot_description_planning"]["joint_limits"]
     return data
 
 

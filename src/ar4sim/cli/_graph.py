@@ -668,6 +668,13 @@ def message_repr(value: Any) -> str:
     import numpy as np
 
     if _is_message(value):
+        # The repr of the rosidl-style class is the one ros2 prints (constants are no fields).
+        from ar4sim.rclpy.rosidl import from_store, interface_class
+
+        try:
+            return repr(from_store(interface_class(value.__msgtype__), value))
+        except (LookupError, TypeError):
+            pass  # a type of another store: written out field by field below
         type_name = value.__msgtype__.replace("/", ".")
         inner = ", ".join(f"{name}={message_repr(item)}" for name, item in message_fields(value))
         return f"{type_name}({inner})"

@@ -26,6 +26,7 @@ VERBS: tuple[str, ...] = (
     "node",
     "param",
     "control",
+    "moveit",
     "interface",
     "pkg",
     "snapshot",

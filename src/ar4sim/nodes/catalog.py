@@ -41,6 +41,9 @@ BUILTIN: tuple[Executable, ...] = (
                description="tf of a URDF robot from its joint states"),
     Executable("rviz2", "rviz2", "ar4sim.nodes.rviz2.main:main",
                description="the web viewer of every robot on the graph (prints its address)"),
+    Executable("moveit_ros_move_group", "move_group",
+               "ar4sim.nodes.moveit_ros_move_group.node:main",
+               description="motion planning and execution of one arm, aware of the other arms"),
 )
 
 

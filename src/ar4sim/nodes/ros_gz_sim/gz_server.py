@@ -51,6 +51,8 @@ class ServerOptions:
     verbosity: int
     iterations: int
     server_only: bool = False
+    physics_engine: str = ""
+    """The gz-physics plugin asked for (`--physics-engine`); the world steps with MuJoCo."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -69,6 +71,7 @@ def parse_gz_args(argv: list[str]) -> ServerOptions:
     parser.add_argument("--iterations", type=int, default=0)
     parser.add_argument("-z", type=float, default=0.0)
     parser.add_argument("--headless-rendering", action="store_true")
+    parser.add_argument("--physics-engine", default="")
     parser.add_argument("world", nargs="?", default="")
     args = parser.parse_args(own)
     if args.g:
@@ -76,7 +79,8 @@ def parse_gz_args(argv: list[str]) -> ServerOptions:
                           "without a GUI (use the viewer for pictures)")
     if args.iterations < 0:
         raise GzArgsError("gz_server: --iterations must be >= 0")
-    return ServerOptions(args.world, args.r, args.verbose, args.iterations, args.s)
+    return ServerOptions(args.world, args.r, args.verbose, args.iterations, args.s,
+                         args.physics_engine)
 
 
 def resolve_world(name: str, environ: dict[str, str] | None = None) -> Path | None:
@@ -118,6 +122,9 @@ def main(run: RunContext) -> int:
         _LOG.error(str(exc))
         return 2 if isinstance(exc, GzArgsError) else 1
     _LOG.setLevel(_VERBOSITY[options.verbosity])
+    if options.physics_engine:
+        _LOG.info("physics engine '%s' asked for; this world steps with MuJoCo",
+                  options.physics_engine)
     warning = second_world_warning(run.graph, world.name)
     if warning:
         _GRAPH_LOG.warning(warning)

@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <!-- Semantic description of one AR4 arm with (unless include_gripper:=false) its gripper.
-     Arguments: ar_model (required, the robot name of the URDF: mk1, mk2 or mk3),
+     Arguments: name (required, the robot name of the URDF: mk1, mk2 or mk3),
      tf_prefix (""), include_gripper (true). -->
-<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="$(arg ar_model)">
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="$(arg name)">
   <xacro:arg name="tf_prefix" default=""/>
   <xacro:arg name="include_gripper" default="true"/>
 

@@ -1,0 +1,1 @@
+"""The `move_group` node of MoveIt, over ar4sim.planning."""
