@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from launch_param_builder import ParameterBuilder
 from launch_param_builder.utils import ParameterBuilderFileNotFoundError
 

@@ -99,6 +99,21 @@ def test_two_arms_placed_as_in_the_dual_arm_world_collide_when_they_reach_for_ea
                for c in validity.contacts)
 
 
+def test_no_allowed_collision_matrix_lets_this_arm_through_the_other(
+    scene: PlanningScene,
+) -> None:
+    toward_left = dict(zip(scene.group_joints, REACH_RIGHT, strict=True))
+    toward_left["joint_1"] = math.pi / 2
+    scene.set_robot_positions("right", toward_left)
+    acm = scene.allowed_collision_matrix()
+    for link in scene.arm.links:  # a client's matrix allowing this arm's links everything
+        acm.set_default(link, True)
+    scene.set_allowed_collision_matrix(acm)
+    validity = scene.is_state_valid(REACH_RIGHT)
+    assert not validity.valid
+    assert all("right/" in c.first or "right/" in c.second for c in validity.contacts)
+
+
 def test_a_box_on_the_table_blocks_a_reach_until_it_is_removed(scene: PlanningScene) -> None:
     assert scene.is_state_valid(DOWN_RIGHT).valid
     scene.add_object(box("box", 0.49, 0.0, 0.05, 0.1))

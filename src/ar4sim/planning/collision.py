@@ -312,7 +312,10 @@ def _add_excludes(
     candidates += [(a, b) for a in robot for b in sorted(obstacle_names)]
     for first, second in candidates:
         touching = second in touch.get(first, ()) or first in touch.get(second, ())
-        if touching or acm.is_allowed(first, second):
+        # Another robot's links (`<id>/link`) are never the client's to allow: an ACM (its
+        # default entries included) cannot let this arm pass through the other one.
+        other_robot = "/" in first or "/" in second
+        if touching or (not other_robot and acm.is_allowed(first, second)):
             spec.add_exclude(bodyname1=body_of_name[first], bodyname2=body_of_name[second])
 
 

@@ -12,9 +12,12 @@ scene, `planning_scene_world`) can touch them.
 
 Offered (relative names): actions `move_action`, `execute_trajectory`; services
 `plan_kinematic_path`, `compute_ik`, `compute_fk`, `check_state_validity`,
-`query_planner_interface`; topic `display_planned_path` (after every successful plan);
-subscriptions `joint_states`, `trajectory_execution_event`. Plan-only failures answer FAILURE
-(99999) as upstream, or the pipeline's own code with parameter `report_specific_error_codes`.
+`query_planner_interface`, `get_planning_scene`, `apply_planning_scene`; topics
+`display_planned_path` (after every successful plan), `monitored_planning_scene`;
+subscriptions `joint_states`, `trajectory_execution_event`, `collision_object`,
+`attached_collision_object`, `planning_scene`, `planning_scene_world` (scene_interface.py).
+Plan-only failures answer FAILURE (99999) as upstream, or the pipeline's own code with
+parameter `report_specific_error_codes`.
 """
 
 from __future__ import annotations
@@ -44,6 +47,11 @@ from ar4sim.nodes.moveit_ros_move_group.parameters import (
     MoveGroupConfigError,
     MoveGroupParameters,
     read_parameters,
+)
+from ar4sim.nodes.moveit_ros_move_group.scene_interface import (
+    SceneHooks,
+    SceneInterface,
+    publish_hz,
 )
 from ar4sim.nodes.moveit_ros_move_group.world_feed import OtherArm, WorldFeed, own_model_name
 from ar4sim.planning.errors import PlanningError
@@ -79,9 +87,17 @@ class SceneWatch(PathWatch):
             self.checker = move_group.scene.validity_checker()
         self.group_joints = move_group.scene.group_joints
         self._seen = move_group.world.latest
+        self._version = move_group.scene_interface.version
 
     def changed(self) -> bool:
-        """Return True when the other arms moved since the last call."""
+        """Return True when the other arms moved or the scene's geometry changed since last time."""
+        version = self.move_group.scene_interface.version
+        if version != self._version:
+            # Objects came, went or moved: re-check against a fresh copy of the scene.
+            with self.move_group.scene_lock:
+                self.checker = self.move_group.scene.validity_checker()
+            self._version = version
+            return True
         latest = self.move_group.world.latest
         if latest is self._seen:
             return False
@@ -117,6 +133,7 @@ class MoveGroup:
             flat = {n: node.get_parameter(n).value for n in node.parameter_store.names()}
             self.params = read_parameters(flat)
             self._build_planning(self.params, flat)
+            scene_hz = publish_hz(flat)
         except (PlanningError, MoveGroupConfigError) as exc:
             node.destroy_node()
             raise MoveGroupError(str(exc)) from exc
@@ -140,6 +157,10 @@ class MoveGroup:
         self.world = WorldFeed(node, own_model_name(node.get_namespace()),
                                self.scene.group_joints, self._on_world)
         self._serve(group)
+        self.scene_interface = SceneInterface(
+            self.scene, self.scene_lock, self.store, self.log,
+            SceneHooks(self._known_state, self.scene.set_positions), self.urdf.name)
+        self.scene_interface.offer(node, group, scene_hz)
         self.executor = MultiThreadedExecutor(num_threads=8)
         self.executor.add_node(node)
 
@@ -225,6 +246,7 @@ class MoveGroup:
         self.world.stop()
         self.executor.shutdown()
         self.node.destroy_node()
+        self.scene_interface.close()
 
     # -- state --------------------------------------------------------------------------------
 
