@@ -7,6 +7,7 @@ import math
 
 import pytest
 
+from ar4sim.planning.error_codes import MoveItErrorCodes
 from ar4sim.planning.execution import (
     ExecutionConfigError,
     ExecutionSettings,
@@ -17,7 +18,6 @@ from ar4sim.planning.execution import (
     remaining_positions,
     start_deviation,
 )
-from ar4sim.planning.pipeline import MoveItErrorCodes
 from ar4sim.planning.scene import PlanningScene
 from ar4sim.planning.time_parameterization import TimedPoint
 from ar4sim.sim.pose import Pose

@@ -17,9 +17,9 @@ from ar4sim.description.kinematics import KinematicTree
 from ar4sim.description.srdf import parse_srdf
 from ar4sim.description.urdf import parse_urdf
 from ar4sim.packages.index import get_package_share_directory
+from ar4sim.planning.error_codes import MoveItErrorCodes
 from ar4sim.planning.ompl_planner import (
     GoalRegion,
-    MoveItErrorCode,
     PlanningRequest,
     PlanningRequestError,
     PlanStatus,
@@ -300,7 +300,7 @@ def test_feasibility_planners_go_around_the_wall(ar4: OmplPipelineConfig, name: 
     config = ar4.resolve("ar_manipulator", name)[0]
     result = plan(PlanningRequest(BOUNDS, wall, START, GOAL, allowed_planning_time_s=2.0), config)
     assert result.status is PlanStatus.SOLVED, result.message
-    assert result.error_code is MoveItErrorCode.SUCCESS
+    assert result.error_code is MoveItErrorCodes.SUCCESS
     assert result.planner_id == name
     assert result.path[0] == pytest.approx(START)
     assert result.path[-1] == pytest.approx(GOAL, abs=1e-4)
@@ -327,27 +327,27 @@ def test_planner_missing_from_the_bindings_fails_with_a_status(ar4: OmplPipeline
     result = plan(PlanningRequest(BOUNDS, wall, START, GOAL), config)
     assert result.status is PlanStatus.FAILED and result.path == ()
     assert "geometric::SBL" in result.message and "bindings" in result.message
-    assert result.error_code is MoveItErrorCode.PLANNING_FAILED
+    assert result.error_code is MoveItErrorCodes.PLANNING_FAILED
 
 
 def test_invalid_start_and_goal_are_statuses(ar4: OmplPipelineConfig) -> None:
     config = ar4.group("ar_manipulator").default_planner_config
     inside = [0.0] * 6
     cases = [
-        (inside, GOAL, PlanStatus.INVALID_START, MoveItErrorCode.START_STATE_INVALID, "invalid"),
+        (inside, GOAL, PlanStatus.INVALID_START, MoveItErrorCodes.START_STATE_INVALID, "invalid"),
         (
             [3.5] + [0.0] * 5,
             GOAL,
             PlanStatus.INVALID_START,
-            MoveItErrorCode.START_STATE_INVALID,
+            MoveItErrorCodes.START_STATE_INVALID,
             "out of bounds",
         ),
-        (START, inside, PlanStatus.INVALID_GOAL, MoveItErrorCode.GOAL_STATE_INVALID, "invalid"),
+        (START, inside, PlanStatus.INVALID_GOAL, MoveItErrorCodes.GOAL_STATE_INVALID, "invalid"),
         (
             START,
             [0.0] * 5 + [-4.0],
             PlanStatus.INVALID_GOAL,
-            MoveItErrorCode.GOAL_STATE_INVALID,
+            MoveItErrorCodes.GOAL_STATE_INVALID,
             "out of bounds",
         ),
     ]
@@ -364,7 +364,7 @@ def test_unreachable_goal_ends_at_the_budget_without_a_solution(ar4: OmplPipelin
     config = ar4.group("ar_manipulator").default_planner_config
     result = plan(PlanningRequest(BOUNDS, sealed, START, GOAL, allowed_planning_time_s=0.2), config)
     assert result.status in (PlanStatus.APPROXIMATE, PlanStatus.TIMED_OUT)
-    assert result.error_code is MoveItErrorCode.TIMED_OUT  # the solve used the whole budget
+    assert result.error_code is MoveItErrorCodes.TIMED_OUT  # the solve used the whole budget
     assert 0.19 < result.planning_time_s < 0.4
     assert all(sealed(q) for q in result.path)
 

@@ -17,6 +17,7 @@ from ar4sim.description.urdf import UrdfModel, parse_urdf
 from ar4sim.description.xacro import process_xacro
 from ar4sim.packages.index import get_package_share_directory
 from ar4sim.planning.constraints import ROTATION_VECTOR, ConstraintSet, merge_constraints
+from ar4sim.planning.error_codes import MoveItErrorCodes
 from ar4sim.planning.errors import PlanningError
 from ar4sim.planning.kinematics import GroupKinematics, IkSettings, pose_matrix
 from ar4sim.planning.objects import CollisionObject, Shape
@@ -26,7 +27,6 @@ from ar4sim.planning.pipeline import (
     Constraints,
     JointConstraint,
     MotionPlanner,
-    MoveItErrorCodes,
     OrientationConstraint,
     PlanRequest,
     PlanResult,

@@ -14,8 +14,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from ar4sim.planning.collision import PathValidity, StateValidityChecker
+from ar4sim.planning.error_codes import MoveItErrorCodes
 from ar4sim.planning.errors import PlanningError
-from ar4sim.planning.pipeline import MoveItErrorCodes
 from ar4sim.planning.time_parameterization import TimedPoint
 
 PARAMETER_PREFIX = "trajectory_execution."

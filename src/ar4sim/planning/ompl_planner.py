@@ -19,6 +19,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
+from ar4sim.planning.error_codes import MoveItErrorCodes
 from ar4sim.planning.errors import PlanningError
 from ar4sim.planning.planner_config import PlannerConfig
 
@@ -48,16 +49,6 @@ class PlanStatus(enum.Enum):
     INVALID_GOAL = "invalid_goal"
     FAILED = "failed"
     """No solution for another reason (planner unavailable, planner error); see `message`."""
-
-
-class MoveItErrorCode(enum.IntEnum):
-    """The moveit_msgs/MoveItErrorCodes values a single OMPL solve maps to."""
-
-    SUCCESS = 1
-    PLANNING_FAILED = -1
-    TIMED_OUT = -6
-    START_STATE_INVALID = -26
-    GOAL_STATE_INVALID = -27
 
 
 @dataclass(frozen=True)
@@ -146,7 +137,7 @@ class PlanResult:
     planner_id: str = ""
     message: str = ""
     attempts_solved: int = 0
-    error_code: MoveItErrorCode = MoveItErrorCode.PLANNING_FAILED
+    error_code: MoveItErrorCodes = MoveItErrorCodes.PLANNING_FAILED
     """What MoveIt's OMPL interface reports for this outcome (single-attempt rule)."""
     invalid_state_checks: int = 0
     """Validity checks whose checker raised (counted as invalid states)."""
@@ -349,23 +340,23 @@ def _solve_once(
     return _Attempt(status), outcome.asString()
 
 
-def _error_code(status: PlanStatus, solve_time_s: float, budget_s: float) -> MoveItErrorCode:
+def _error_code(status: PlanStatus, solve_time_s: float, budget_s: float) -> MoveItErrorCodes:
     """Map a status to MoveIt's code for one solve (approximate is a timeout only past budget)."""
     if status is PlanStatus.SOLVED:
-        return MoveItErrorCode.SUCCESS
+        return MoveItErrorCodes.SUCCESS
     if status is PlanStatus.TIMED_OUT:
-        return MoveItErrorCode.TIMED_OUT
+        return MoveItErrorCodes.TIMED_OUT
     if status is PlanStatus.APPROXIMATE:
         return (
-            MoveItErrorCode.TIMED_OUT
+            MoveItErrorCodes.TIMED_OUT
             if solve_time_s >= budget_s
-            else MoveItErrorCode.PLANNING_FAILED
+            else MoveItErrorCodes.PLANNING_FAILED
         )
     if status is PlanStatus.INVALID_START:
-        return MoveItErrorCode.START_STATE_INVALID
+        return MoveItErrorCodes.START_STATE_INVALID
     if status is PlanStatus.INVALID_GOAL:
-        return MoveItErrorCode.GOAL_STATE_INVALID
-    return MoveItErrorCode.PLANNING_FAILED
+        return MoveItErrorCodes.GOAL_STATE_INVALID
+    return MoveItErrorCodes.PLANNING_FAILED
 
 
 def plan(request: PlanningRequest, config: PlannerConfig) -> PlanResult:
