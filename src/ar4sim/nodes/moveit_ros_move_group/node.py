@@ -376,6 +376,12 @@ class MoveGroup:
             if len(request.start_state.joint_state.name):
                 self.log.warning("move_action plans from the current state; start_state ignored")
             code = self._plan_and_execute(handle, request, options, result)
+        self._finish(handle, result, code)
+        self._feedback(handle, "IDLE")
+        return result
+
+    def _finish(self, handle: ServerGoalHandle, result: Any, code: int) -> None:
+        """Put `code` in the result and end the goal: succeeded, canceled (if asked) or aborted."""
         result.error_code = error_code_msg(self.store, code)
         if code == ErrorCode.SUCCESS:
             handle.succeed()
@@ -383,8 +389,6 @@ class MoveGroup:
             handle.canceled()
         else:
             handle.abort()
-        self._feedback(handle, "IDLE")
-        return result
 
     def _fill_plan(self, result: Any, plan: PlanResult) -> None:
         if plan.points:
@@ -445,13 +449,7 @@ class MoveGroup:
                 code, message = self.executor_arm.execute(
                     trajectory, lambda: handle.is_cancel_requested, SceneWatch(self))
         handle.publish_feedback(self.store.new(f"{EXECUTE_TRAJECTORY}_Feedback", state=message))
-        result.error_code = error_code_msg(self.store, code)
-        if code == ErrorCode.SUCCESS:
-            handle.succeed()
-        elif code == ErrorCode.PREEMPTED and handle.is_cancel_requested:
-            handle.canceled()
-        else:
-            handle.abort()
+        self._finish(handle, result, code)
         return result
 
     # -- kinematics ---------------------------------------------------------------------------
