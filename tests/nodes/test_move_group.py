@@ -6,38 +6,30 @@ started as a user starts them in two terminals, serve every test of this module.
 
 from __future__ import annotations
 
-import threading
 import time
 from collections.abc import Iterator
 from typing import Any
 
 import pytest
 
-from system.rig import System, start_system
+from nodes.moveit_rig import JOINTS, GraphPeer, moveit_system
+from system.rig import System
 
-JOINTS = [f"joint_{i}" for i in range(1, 7)]
 GOAL = [0.4, 0.25, -0.3, 0.2, 0.3, -0.2]
 FOLDED = [0.0, 1.5, 0.9, 0.0, 0.0, 0.0]  # the forearm swung back onto the upper arm
-READY_LINE = "You can start planning now!"
 FAILURE, SUCCESS, INVALID_GROUP_NAME = 99999, 1, -15
 
 
-class Peer:
-    """A node of the test on the system's graph, with the latest joint state of each arm."""
+class Peer(GraphPeer):
+    """The test's node, with the latest joint state of each arm."""
 
     def __init__(self, env: dict[str, str]) -> None:
-        from ar4sim.graph import Context, MultiThreadedExecutor, Node
-
-        self.context = Context(int(env["ROS_DOMAIN_ID"]), router_endpoint=env["AR4SIM_ROUTER"])
-        self.node = Node(self.context, "move_group_checker")
-        self.store = self.context.store
+        super().__init__(env, "move_group_checker")
         self.states: dict[str, dict[str, float]] = {}
         for ns in ("/left", "/right"):
             self.node.create_subscription("sensor_msgs/msg/JointState", f"{ns}/joint_states",
                                           self._keeper(ns), 10)
-        self.executor = MultiThreadedExecutor(num_threads=4)
-        self.executor.add_node(self.node)
-        threading.Thread(target=self.executor.spin, daemon=True).start()
+        self.spin()
 
     def _keeper(self, ns: str) -> Any:
         def keep(msg: Any) -> None:
@@ -51,40 +43,20 @@ class Peer:
             time.sleep(0.05)
         return [float(self.states[ns][j]) for j in JOINTS]
 
-    def call(self, srv_type: str, name: str, **fields: Any) -> Any:
-        client = self.node.create_client(srv_type, name)
-        try:
-            assert client.wait_for_service(timeout_s=10.0), f"no service {name}"
-            return client.call(client.new_request(**fields), timeout_s=20.0)
-        finally:
-            self.node.destroy_client(client)
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.context.close()
-
 
 @pytest.fixture(scope="module")
 def rig() -> Iterator[tuple[System, Peer]]:
     """The dual-arm world, then the examples' moveit.launch.py on its graph, as a user runs them."""
-    system = start_system(["annin_ar4_multi_arm", "gazebo.launch.py"])
-    moveit = System(["annin_ar4_multi_arm", "moveit.launch.py"], system.env)
-    peer: Peer | None = None
-    try:
-        moveit.start()
-        moveit.wait_for_line(READY_LINE, 60.0)
-        moveit.wait_for_line(READY_LINE, 60.0)
+    with moveit_system() as (system, moveit):
         # Each move_group has the other arm from the world, at its true place in its own frame.
         printed = moveit.output()
         assert "[left.move_group]: arm 'right_arm' in the scene at (1.0, 0.0, 0.0)" in printed
         assert "[right.move_group]: arm 'left_arm' in the scene at (-1.0, 0.0, 0.0)" in printed
         peer = Peer(system.env)
-        yield system, peer
-    finally:
-        if peer is not None:
+        try:
+            yield system, peer
+        finally:
             peer.close()
-        moveit.close()
-        system.close()
 
 
 def joint_goal(store: Any, positions: list[float], tolerance: float = 1e-3) -> Any:

@@ -8,17 +8,15 @@ the other arm (a robot of the scene, never a world object) still blocks a goal i
 from __future__ import annotations
 
 import math
-import threading
 import time
 from collections.abc import Iterator
 from typing import Any
 
 import pytest
 
-from system.rig import System, start_system
+from nodes.moveit_rig import JOINTS, GraphPeer, moveit_system
+from system.rig import System
 
-JOINTS = [f"joint_{i}" for i in range(1, 7)]
-READY_LINE = "You can start planning now!"
 SUCCESS, FAILURE = 1, 99999
 NEAR_BOX = [0.3, 0.4, -0.2, 0.1, 0.5, 0.0]
 # /right leaning over towards /left, and a /left pose reaching into it (1 m apart).
@@ -27,15 +25,11 @@ LEFT_INTO_RIGHT = [-math.pi / 2, 0.9, -1.0, 0.0, 0.0, 0.0]
 WORLD_OBJECT_NAMES, WORLD_OBJECT_GEOMETRY, ACM, ATTACHED = 8, 16, 128, 4
 
 
-class Client:
-    """The test's node: service calls, a collision_object publisher, the monitored scenes."""
+class Client(GraphPeer):
+    """The test's node: a collision_object publisher, the monitored scenes."""
 
     def __init__(self, env: dict[str, str]) -> None:
-        from ar4sim.graph import Context, MultiThreadedExecutor, Node
-
-        self.context = Context(int(env["ROS_DOMAIN_ID"]), router_endpoint=env["AR4SIM_ROUTER"])
-        self.node = Node(self.context, "scene_checker")
-        self.store = self.context.store
+        super().__init__(env, "scene_checker")
         self.objects = self.node.create_publisher("moveit_msgs/msg/CollisionObject",
                                                   "/left/collision_object", 10)
         self.attach = self.node.create_publisher("moveit_msgs/msg/AttachedCollisionObject",
@@ -43,17 +37,7 @@ class Client:
         self.monitored: list[Any] = []
         self.node.create_subscription("moveit_msgs/msg/PlanningScene",
                                       "/left/monitored_planning_scene", self.monitored.append, 100)
-        self.executor = MultiThreadedExecutor(num_threads=4)
-        self.executor.add_node(self.node)
-        threading.Thread(target=self.executor.spin, daemon=True).start()
-
-    def call(self, srv_type: str, name: str, **fields: Any) -> Any:
-        client = self.node.create_client(srv_type, name)
-        try:
-            assert client.wait_for_service(timeout_s=10.0), f"no service {name}"
-            return client.call(client.new_request(**fields), timeout_s=20.0)
-        finally:
-            self.node.destroy_client(client)
+        self.spin()
 
     def scene(self, components: int) -> Any:
         return self.call("moveit_msgs/srv/GetPlanningScene", "/left/get_planning_scene",
@@ -82,28 +66,15 @@ class Client:
                              motion_plan_request=request)
         return int(response.motion_plan_response.error_code.val)
 
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.context.close()
-
-
 @pytest.fixture(scope="module")
 def rig() -> Iterator[tuple[System, Client]]:
-    """The dual-arm world and the examples' moveit.launch.py, with /right leaning over to /left."""
-    system = start_system(["annin_ar4_multi_arm", "gazebo.launch.py"])
-    moveit = System(["annin_ar4_multi_arm", "moveit.launch.py"], system.env)
-    client: Client | None = None
-    try:
-        moveit.start()
-        moveit.wait_for_line(READY_LINE, 60.0)
-        moveit.wait_for_line(READY_LINE, 60.0)
+    """The dual-arm world and the examples' moveit.launch.py, with the test's client."""
+    with moveit_system() as (system, _moveit):
         client = Client(system.env)
-        yield system, client
-    finally:
-        if client is not None:
+        try:
+            yield system, client
+        finally:
             client.close()
-        moveit.close()
-        system.close()
 
 
 def box_msg(store: Any, object_id: str, at: Any, operation: int = 0, frame: str = "world") -> Any:
