@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import os
-import socket
 import statistics
 import subprocess
 import sys
@@ -22,6 +21,7 @@ import time
 from typing import Any
 
 from ar4sim.graph import Context, Node, QoSProfile, SingleThreadedExecutor
+from system_rig import free_router, percentiles_us
 
 JOINT_STATE = "sensor_msgs/msg/JointState"
 LATENCY_SAMPLES = 3000
@@ -56,9 +56,7 @@ def sent_ns(msg: Any) -> int:
 
 
 def percentiles(latencies_ns: list[int]) -> tuple[float, float]:
-    ordered = sorted(latencies_ns)
-    p50 = statistics.median(ordered) / 1000
-    p99 = ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))] / 1000
+    p50, p99 = percentiles_us(latencies_ns)
     return round(p50, 1), round(p99, 1)
 
 
@@ -208,12 +206,6 @@ def xproc(ctx: Context) -> dict[str, float]:
         "xproc_zenoh_p50_us": raw_p50,
         "xproc_zenoh_p99_us": raw_p99,
     }
-
-
-def free_router() -> str:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
 
 
 def main() -> None:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import os
-import socket
 import statistics
 import subprocess
 import sys
@@ -28,6 +27,7 @@ from ar4sim.rclpy.context import Context as RclpyContext
 from ar4sim.rclpy.executors import SingleThreadedExecutor as RclpyExecutor
 from ar4sim.rclpy.node import Node as RclpyNode
 from ar4sim.rclpy.rosidl import interface_class
+from system_rig import free_router, percentiles_us
 
 JOINT_STATE = "sensor_msgs/msg/JointState"
 NAMES = [f"joint_{i}" for i in range(1, 9)]
@@ -37,13 +37,6 @@ REMOTE_SAMPLES = 600
 WARMUP = 100  # the first samples of a round warm caches up and are not counted
 REMOTE_PERIOD_S = 0.002
 TOPICS = {"graph": "/bench/rclpy_vs_graph/graph", "rclpy": "/bench/rclpy_vs_graph/rclpy"}
-
-
-def percentiles(latencies_ns: list[int]) -> tuple[float, float]:
-    ordered = sorted(latencies_ns)
-    p50 = statistics.median(ordered) / 1000
-    p99 = ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))] / 1000
-    return p50, p99
 
 
 def stamp(msg: Any) -> Any:
@@ -156,7 +149,7 @@ def local_round(side: GraphSide | RclpySide) -> tuple[float, float]:
         recorder.arrived.clear()
         side.publish()
         recorder.arrived.wait(1.0)
-    return percentiles(recorder.latencies[WARMUP:])
+    return percentiles_us(recorder.latencies[WARMUP:])
 
 
 def medians(rounds: list[tuple[float, float]], prefix: str) -> dict[str, float]:
@@ -252,16 +245,10 @@ def remote(ctx: graph.Context, context: Any) -> dict[str, float]:
             proc.wait()
     out: dict[str, float] = {}
     for layer in ("graph", "rclpy"):
-        rounds = [percentiles(report[layer][str(i)][WARMUP:]) for i in range(ROUNDS)]
+        rounds = [percentiles_us(report[layer][str(i)][WARMUP:]) for i in range(ROUNDS)]
         out.update(medians(rounds, f"{layer}_remote"))
         out[f"{layer}_remote_received"] = sum(len(v) for v in report[layer].values())
     return out
-
-
-def free_router() -> str:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
 
 
 def main() -> None:

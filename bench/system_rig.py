@@ -3,8 +3,9 @@
 `Launch` runs `ar4sim launch ARGS` (at AR4SIM_RTF=0 unless told otherwise) and tells when it
 prints `ready:`; `stop` ends it as Ctrl-C would; `ArmClient` runs `arm_client.py` (arms kept
 moving through their actions) and reads its report; `ClockWatch` samples /clock on a graph node
-of the bench, and `span` turns samples into simulated and wall seconds. Not a bench itself
-(`make bench` leaves it out).
+of the bench, and `span` turns samples into simulated and wall seconds; `free_router` gives a
+bench a meeting point of its own and `percentiles_us` the p50/p99 of latencies. Not a bench
+itself (`make bench` leaves it out).
 """
 
 from __future__ import annotations
@@ -12,6 +13,8 @@ from __future__ import annotations
 import json
 import os
 import signal
+import socket
+import statistics
 import subprocess
 import sys
 import threading
@@ -27,6 +30,21 @@ CLIENT_READY_LINE = "client ready"
 CLIENT_REPORT_KEY = "goals_done"
 ClockSample = tuple[float, int]
 """(perf_counter s when it arrived, simulated ns)."""
+
+
+def free_router() -> str:
+    """Return a Zenoh endpoint on a free loopback port, for a bench's graph of its own."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
+
+
+def percentiles_us(latencies_ns: Sequence[int]) -> tuple[float, float]:
+    """Return the p50 and p99 of nanosecond latencies, in microseconds."""
+    ordered = sorted(latencies_ns)
+    p50 = statistics.median(ordered) / 1000
+    p99 = ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))] / 1000
+    return p50, p99
 
 
 def stop(proc: subprocess.Popen[Any]) -> None:
