@@ -136,8 +136,8 @@ def assert_timed_path(result: PlanResult, start: Sequence[float]) -> None:
     velocities = np.array([p.velocities for p in result.points])
     accelerations = np.array([p.accelerations for p in result.points])
     assert np.abs(velocities).max() <= VMAX * (1 + 1e-5)
-    # Sampled accelerations may exceed the limit by a hair at blend joints of long paths.
-    assert np.abs(accelerations).max() <= AMAX * (1 + 1e-3)
+    # The timing is stretched until no sample exceeds a limit by more than rounding.
+    assert np.abs(accelerations).max() <= AMAX * (1 + 1e-5)
 
 
 # -- successes ----------------------------------------------------------------------------------

@@ -158,3 +158,23 @@ def test_a_dense_path_with_collinear_points(totg: TimeOptimalParameterization) -
     q, qd, qdd, _ = arrays(result)
     np.testing.assert_allclose(q[-1], corners[-1], atol=1e-9)
     assert np.all(np.abs(qd) <= 1.0472 * (1 + 1e-6)) and np.all(np.abs(qdd) <= 0.5236 * (1 + 1e-6))
+
+
+def test_random_long_paths_keep_every_sample_within_the_limits(
+    totg: TimeOptimalParameterization,
+) -> None:
+    # Long random walks have many blends; a sample between toppra's grid points used to land
+    # on an excess that a stretch of the timing then moved to another sample.
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for _ in range(40):
+        path = np.cumsum(rng.normal(0.0, 0.3, (int(rng.integers(3, 30)), 6)), axis=0)
+        result = totg.compute(path)
+        assert result.status is TimingStatus.SUCCESS, result.message
+        q, qd, qdd, times = arrays(result)
+        np.testing.assert_allclose(q[0], path[0], atol=1e-9)
+        np.testing.assert_allclose(q[-1], path[-1], atol=1e-9)
+        worst = max(worst, float(np.max(np.abs(qd) / 1.0472)),
+                    float(np.max(np.abs(qdd) / 0.5236)))
+    assert worst <= 1.0 + 1e-6
+    assert worst > 0.95  # time-optimal: some sample rides a limit

@@ -287,18 +287,22 @@ class TimeOptimalParameterization:
         vmax = self._vmax * scaling_factor(max_velocity_scaling_factor)
         amax = self._amax * scaling_factor(max_acceleration_scaling_factor)
         geometric = BlendedPath(np.array(kept), self.settings.path_tolerance)
-        trajectory = toppra.algorithm.TOPPRA(
+        gridpoints = self._grid(geometric)
+        solver = toppra.algorithm.TOPPRA(
             [
                 toppra.constraint.JointVelocityConstraint(np.column_stack((-vmax, vmax))),
                 toppra.constraint.JointAccelerationConstraint(np.column_stack((-amax, amax))),
             ],
             geometric,
-            gridpoints=self._grid(geometric),
-            parametrizer="ParametrizeConstAccel",
-        ).compute_trajectory(0.0, 0.0)
-        if trajectory is None:
-            return TimingResult(TimingStatus.FAILED, message="toppra found no feasible timing")
-        return TimingResult(TimingStatus.SUCCESS, self._sample(trajectory, vmax, amax))
+            gridpoints=gridpoints,
+        )
+        solver.compute_parameterization(0.0, 0.0)
+        data = solver.problem_data
+        if data.return_code != toppra.algorithm.ParameterizationReturnCode.Ok:
+            return TimingResult(TimingStatus.FAILED, message=(
+                f"toppra found no feasible timing ({data.return_code})"))
+        timing = _PathTiming(geometric, gridpoints, np.asarray(data.sd_vec, dtype=float))
+        return TimingResult(TimingStatus.SUCCESS, self._sample(timing, vmax, amax))
 
     def _grid(self, path: BlendedPath) -> Array:
         """Return toppra's grid: every piece boundary, and even steps within each piece."""
@@ -310,24 +314,23 @@ class TimeOptimalParameterization:
             grid.append(np.linspace(a, b, count + 1)[1:])
         return np.concatenate(grid)
 
-    def _sample(self, trajectory: object, vmax: Array, amax: Array) -> tuple[TimedPoint, ...]:
-        """Sample every resample_dt, slowing the whole timing if a sample exceeds a limit.
+    def _sample(self, timing: _PathTiming, vmax: Array, amax: Array) -> tuple[TimedPoint, ...]:
+        """Sample every resample_dt, slowing the whole timing if it exceeds a limit anywhere.
 
-        toppra bounds the limits on its grid; between grid points a sample can exceed them
-        slightly. Stretching time by k divides velocities by k and accelerations by k².
+        toppra bounds the limits at its grid points; between them the timing can exceed them
+        slightly. Stretching time by k divides velocities by k and accelerations by k², so the
+        first stretch comes from the largest excess over the whole path, not from the samples
+        alone (a stretched timing's samples fall elsewhere and could find a larger one); the
+        samples are then checked themselves, as they are what the caller gets.
         """
-        evaluate = trajectory  # toppra's trajectory: evaluate(t, order)
-        duration = float(trajectory.duration)  # type: ignore[attr-defined]
         dt = self.settings.resample_dt
-        stretch = 1.0
-        for _ in range(3):
-            total = duration * stretch
+        stretch = max(1.0, timing.largest_excess(vmax, amax) * (1.0 + 1e-4))
+        for _ in range(5):
+            total = timing.duration * stretch
             count = max(1, math.ceil(total / dt - 1e-9))
             times = np.minimum(np.arange(count + 1) * dt, total)
-            base = times / stretch
-            q = evaluate(base, 0)  # type: ignore[operator]
-            qd = evaluate(base, 1) / stretch  # type: ignore[operator]
-            qdd = evaluate(base, 2) / stretch**2  # type: ignore[operator]
+            q, qd, qdd = timing.evaluate(times / stretch)
+            qd, qdd = qd / stretch, qdd / stretch**2
             qd[0] = qd[-1] = 0.0  # rest to rest, exactly
             excess = max(float(np.max(np.abs(qd) / vmax)),
                          math.sqrt(float(np.max(np.abs(qdd) / amax))))
@@ -339,3 +342,57 @@ class TimeOptimalParameterization:
                        tuple(map(float, qdd[i])), float(times[i]))
             for i in range(len(times))
         )
+
+
+class _PathTiming:
+    """toppra's answer as a timing: the path speed ṡ at each grid point, constant s̈ between.
+
+    This is toppra's ParametrizeConstAccel, evaluated with arrays rather than a loop per
+    sample, and with a bound on the limits between grid points.
+    """
+
+    # Points per grid interval (ends included) at which the limits are checked.
+    _CHECKS_PER_INTERVAL = 5
+
+    def __init__(self, path: BlendedPath, gridpoints: Array, path_speeds: Array) -> None:
+        self._path = path
+        self._s = gridpoints
+        self._v = np.maximum(path_speeds, 0.0)
+        self._x = self._v**2
+        ds = np.diff(gridpoints)
+        self._u = 0.5 * np.diff(self._x) / ds  # s̈, constant over each interval
+        self._t = np.concatenate(([0.0], np.cumsum(2.0 * ds / (self._v[:-1] + self._v[1:]))))
+
+    @property
+    def duration(self) -> float:
+        """Return the time at the path's end."""
+        return float(self._t[-1])
+
+    def evaluate(self, times: Array) -> tuple[Array, Array, Array]:
+        """Return positions, velocities and accelerations at `times` (seconds)."""
+        index = np.clip(np.searchsorted(self._t, times, side="right") - 1, 0, len(self._u) - 1)
+        dt = times - self._t[index]
+        u = self._u[index]
+        v = self._v[index] + dt * u
+        s = self._s[index] + dt * self._v[index] + 0.5 * dt**2 * u
+        return self._derivatives(s, v * v, u, v)
+
+    def largest_excess(self, vmax: Array, amax: Array) -> float:
+        """Return the stretch of time that brings the whole timing within the limits.
+
+        Velocity counts linearly, acceleration by its square root. Within a grid interval ṡ²
+        is linear in s, so the check points are spread in s rather than in time.
+        """
+        fractions = np.linspace(0.0, 1.0, self._CHECKS_PER_INTERVAL)[:, None]
+        s = (self._s[:-1] + fractions * np.diff(self._s)).ravel()
+        x = (self._x[:-1] + fractions * np.diff(self._x)).ravel()
+        u = np.broadcast_to(self._u, (len(fractions), len(self._u))).ravel()
+        _, qd, qdd = self._derivatives(s, x, u, np.sqrt(np.maximum(x, 0.0)))
+        return max(float(np.max(np.abs(qd) / vmax)),
+                   math.sqrt(float(np.max(np.abs(qdd) / amax))))
+
+    def _derivatives(self, s: Array, x: Array, u: Array, v: Array) -> tuple[Array, Array, Array]:
+        """Return q, q̇ = p′ṡ and q̈ = p″ṡ² + p′s̈ at path positions s."""
+        first = self._path(s, 1)
+        return (self._path(s, 0), first * v[:, None],
+                self._path(s, 2) * x[:, None] + first * u[:, None])
