@@ -197,6 +197,19 @@ class MotionPlanner:
         self._planners = planners
         self._continuous = frozenset(j for j in joints if scene.arm.joints[j].type == "continuous")
 
+    @property
+    def planners(self) -> OmplPipelineConfig:
+        """Return the OMPL configs requests are planned with."""
+        return self._planners
+
+    def set_planners(self, planners: OmplPipelineConfig) -> None:
+        """Plan later requests with `planners` (set_planner_params); raises for a lost group.
+
+        A request already being planned keeps the configs it resolved at its start.
+        """
+        planners.group(self.group)
+        self._planners = planners
+
     # -- one request ----------------------------------------------------------------------------
 
     def plan(self, request: PlanRequest) -> PlanResult:
