@@ -389,6 +389,15 @@ class StateValidityChecker:
         self._mimic_offset = np.array([m[3] for m in mimics])
         self._kinematics = mujoco.mj_kinematics
         self._collision = mujoco.mj_collision
+        # A check runs tens of thousands of times per plan: write the group's positions as one
+        # slice where its addresses are contiguous, and mimic joints only where they follow a
+        # group joint (others follow their source in set_joint_positions).
+        group = self._group
+        contiguous = len(group) > 0 and np.array_equal(
+            group, np.arange(group[0], group[0] + len(group)))
+        self._group_slice: slice | NDArray[np.intp] = (
+            slice(int(group[0]), int(group[0]) + len(group)) if contiguous else group)
+        self._mimic_follows_group = bool(np.isin(self._mimic_from, group).any())
 
     @property
     def group_size(self) -> int:
@@ -405,6 +414,7 @@ class StateValidityChecker:
             )
         for name, value in positions.items():
             self._data.qpos[addresses[name]] = value
+        self._write_mimics()
 
     def set_object_pose(self, object_id: str, pose: Pose) -> None:
         """Move world object `object_id` to `pose` (scene frame)."""
@@ -419,20 +429,26 @@ class StateValidityChecker:
             return Validity(
                 False, reason=f"expected {len(self._group)} finite positions, got {q.tolist()}"
             )
-        self._write_group(q)
-        self._kinematics(self._model, self._data)
-        self._collision(self._model, self._data)
-        if self._data.ncon == 0:
+        if not self._collides(q):
             return VALID
         return Validity(False, self._contacts())
 
+    def _collides(self, q: Vector) -> bool:
+        """Place the group at `q` (checked by the caller) and return whether anything touches."""
+        self._write_group(q)
+        self._kinematics(self._model, self._data)
+        self._collision(self._model, self._data)
+        return self._data.ncon > 0
+
     def _write_group(self, q: Vector) -> None:
-        data = self._data
-        data.qpos[self._group] = q
+        self._data.qpos[self._group_slice] = q
+        if self._mimic_follows_group:
+            self._write_mimics()
+
+    def _write_mimics(self) -> None:
         if len(self._mimic_to):
-            data.qpos[self._mimic_to] = (
-                self._mimic_gain * data.qpos[self._mimic_from] + self._mimic_offset
-            )
+            qpos = self._data.qpos
+            qpos[self._mimic_to] = self._mimic_gain * qpos[self._mimic_from] + self._mimic_offset
 
     def _contacts(self) -> tuple[Contact, ...]:
         owners = self.collision_model.owner_of_geom
@@ -466,15 +482,19 @@ class StateValidityChecker:
         validity = self.check(path[0])
         if not validity.valid:
             return PathValidity(False, 0, tuple(path[0].tolist()), validity, checked)
+        # The first check has vetted the shape; the loop checks finiteness once for all states.
+        if not np.isfinite(path).all():
+            return PathValidity(False, 0, tuple(path[0].tolist()), Validity(
+                False, reason="the path holds a non-finite position"), checked)
         for index in range(len(path) - 1):
             start, end = path[index], path[index + 1]
             steps = max(1, math.ceil(float(np.max(np.abs(end - start))) / max_step))
-            for k in range(1, steps + 1):
-                state = start + (end - start) * (k / steps)
+            states = start + np.outer(np.arange(1, steps + 1) / steps, end - start)
+            for state in states:
                 checked += 1
-                validity = self.check(state)
-                if not validity.valid:
-                    return PathValidity(False, index, tuple(state.tolist()), validity, checked)
+                if self._collides(state):
+                    return PathValidity(False, index, tuple(state.tolist()),
+                                        Validity(False, self._contacts()), checked)
         return PathValidity(True, states_checked=checked)
 
     def pose_of(self, name: str, group_positions: Sequence[float] | None = None) -> Pose:

@@ -26,12 +26,20 @@ Array = NDArray[np.float64]
 
 # MoveIt replaces a scaling factor outside (0, 1] (0.0 included) by this, with a warning.
 DEFAULT_SCALING_FACTOR = 1.0
-# Grid resolution of toppra along the path: points per segment at least, and the finest step
-# as a fraction of the whole path length.
+# toppra's grid along the path. On a straight piece the limits bound the path acceleration by
+# constants, so a coarse grid costs little time there; on a blend they change along the arc,
+# and the arc's grid decides how fast it is taken. Measured on random OMPL-like paths, this
+# split finds slightly shorter timings than an even grid of 400 steps, in a third of the time.
 _MIN_POINTS_PER_SEGMENT = 2
-_GRID_FRACTION = 1.0 / 400.0
+_LINE_GRID_FRACTION = 1.0 / 60.0
+_ARC_GRID_POINTS = 32
+# Scaling-factor pairs whose toppra constraints are kept.
+_CONSTRAINT_CACHE_SIZE = 16
 # Relative slack allowed on a limit at a sample before the whole timing is stretched.
 _LIMIT_SLACK = 1e-6
+# Consecutive segments within this cosine of one another count as one straight line
+# (about 1e-6 rad: the angle below which BlendedPath rounds no corner).
+_STRAIGHT_COSINE = 1.0 - 5e-13
 
 
 class TimeParameterizationConfigError(PlanningError):
@@ -153,6 +161,23 @@ def motion_limits(
     return tuple(limits)
 
 
+def _without_straight_through(points: list[Array]) -> list[Array]:
+    """Return `points` without those the path passes straight through.
+
+    OMPL interpolates its solutions into many short collinear segments; each would be a piece
+    of the blended path with grid points of its own, for the same geometry.
+    """
+    kept = [points[0]]
+    for i in range(1, len(points) - 1):
+        a, b = points[i] - kept[-1], points[i + 1] - points[i]
+        la, lb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
+        if float(a @ b) < la * lb * _STRAIGHT_COSINE:
+            kept.append(points[i])
+    if len(points) > 1:
+        kept.append(points[-1])
+    return kept
+
+
 class BlendedPath(toppra.interpolator.AbstractGeometricPath):  # type: ignore[misc]
     """Straight segments through the waypoints, corners rounded by circular arcs.
 
@@ -209,6 +234,11 @@ class BlendedPath(toppra.interpolator.AbstractGeometricPath):  # type: ignore[mi
         return np.array([0.0, self._starts[-1]])
 
     @property
+    def piece_is_arc(self) -> tuple[bool, ...]:
+        """Return, per piece, whether it is a blend (an arc) rather than a straight line."""
+        return tuple(p[0] == "arc" for p in self._pieces)
+
+    @property
     def piece_starts(self) -> Array:
         """Return the arc length at which each piece starts, and the total length last."""
         return self._starts
@@ -252,6 +282,7 @@ class TimeOptimalParameterization:
         self.joint_names = tuple(limit.name for limit in self.limits)
         self._vmax = np.array([limit.max_velocity for limit in self.limits])
         self._amax = np.array([limit.max_acceleration for limit in self.limits])
+        self._constraint_cache: dict[tuple[bytes, bytes], list[object]] = {}
 
     def compute(
         self,
@@ -280,6 +311,7 @@ class TimeOptimalParameterization:
         for point in path[1:]:
             if np.max(np.abs(point - kept[-1])) >= self.settings.min_angle_change:
                 kept.append(point)
+        kept = _without_straight_through(kept)
         if len(kept) == 1:
             zero = (0.0,) * dof
             return TimingResult(TimingStatus.SUCCESS, (
@@ -289,10 +321,7 @@ class TimeOptimalParameterization:
         geometric = BlendedPath(np.array(kept), self.settings.path_tolerance)
         gridpoints = self._grid(geometric)
         solver = toppra.algorithm.TOPPRA(
-            [
-                toppra.constraint.JointVelocityConstraint(np.column_stack((-vmax, vmax))),
-                toppra.constraint.JointAccelerationConstraint(np.column_stack((-amax, amax))),
-            ],
+            self._constraints(vmax, amax),
             geometric,
             gridpoints=gridpoints,
         )
@@ -304,13 +333,32 @@ class TimeOptimalParameterization:
         timing = _PathTiming(geometric, gridpoints, np.asarray(data.sd_vec, dtype=float))
         return TimingResult(TimingStatus.SUCCESS, self._sample(timing, vmax, amax))
 
+    def _constraints(self, vmax: Array, amax: Array) -> list[object]:
+        """Return toppra's limit constraints, built once per pair of scaling factors.
+
+        They hold only the limits, and building one formats its arrays into messages: a
+        few milliseconds a plan otherwise.
+        """
+        key = (vmax.tobytes(), amax.tobytes())
+        constraints = self._constraint_cache.get(key)
+        if constraints is None:
+            constraints = [
+                toppra.constraint.JointVelocityConstraint(np.column_stack((-vmax, vmax))),
+                toppra.constraint.JointAccelerationConstraint(np.column_stack((-amax, amax))),
+            ]
+            if len(self._constraint_cache) >= _CONSTRAINT_CACHE_SIZE:
+                self._constraint_cache.clear()
+            self._constraint_cache[key] = constraints
+        return constraints
+
     def _grid(self, path: BlendedPath) -> Array:
-        """Return toppra's grid: every piece boundary, and even steps within each piece."""
+        """Return toppra's grid: every piece boundary, even steps on lines, more on arcs."""
         starts = path.piece_starts
-        step = starts[-1] * _GRID_FRACTION
+        step = starts[-1] * _LINE_GRID_FRACTION
         grid = [np.array([0.0])]
-        for a, b in zip(starts[:-1], starts[1:], strict=True):
-            count = max(_MIN_POINTS_PER_SEGMENT, math.ceil((b - a) / step))
+        for is_arc, a, b in zip(path.piece_is_arc, starts[:-1], starts[1:], strict=True):
+            count = (_ARC_GRID_POINTS if is_arc
+                     else max(_MIN_POINTS_PER_SEGMENT, math.ceil((b - a) / step)))
             grid.append(np.linspace(a, b, count + 1)[1:])
         return np.concatenate(grid)
 
