@@ -47,7 +47,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                        ("go", "plan and execute in one goal"),
                        ("execute", "plan, then execute the plan through execute_trajectory")):
         p = verbs.add_parser(verb, help=text)
-        p.add_argument("arm", help="the arm's namespace: left, right, /left …")
+        p.add_argument("arm", help="the arm's namespace: left, right, /left … (/ for a single arm)")
         goal = p.add_mutually_exclusive_group(required=True)
         goal.add_argument("--named", metavar="NAME", help="a group state of the SRDF (upright …)")
         goal.add_argument("--joints", metavar="RAD", type=float, nargs="+",
@@ -74,11 +74,15 @@ def _scaling(text: str) -> float:
 
 
 def namespace_of(arm: str) -> str:
-    """Return the arm's namespace (`left` and `/left/` are `/left`)."""
-    name = "/" + arm.strip("/")
-    if name == "/":
-        raise UsageError("the arm is a namespace such as left or /left, not empty")
-    return name
+    """Return the arm's namespace as names are built on it: `left`, `/left/` → `/left`, `/` → ``.
+
+    `/` is the root namespace of a single arm (annin_ar4_moveit_config's moveit.launch.py).
+    """
+    if not arm.strip():
+        raise UsageError("the arm is a namespace such as left or /left (/ for a single arm "
+                         "without one), not empty")
+    name = "/" + arm.strip().strip("/")
+    return "" if name == "/" else name
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -489,8 +489,8 @@ class StateValidityChecker:
         for index in range(len(path) - 1):
             start, end = path[index], path[index + 1]
             steps = max(1, math.ceil(float(np.max(np.abs(end - start))) / max_step))
-            states = start + np.outer(np.arange(1, steps + 1) / steps, end - start)
-            for state in states:
+            between = start + np.outer(np.arange(1, steps + 1) / steps, end - start)
+            for state in between:
                 checked += 1
                 if self._collides(state):
                     return PathValidity(False, index, tuple(state.tolist()),

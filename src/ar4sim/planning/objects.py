@@ -7,6 +7,8 @@ edge lengths, a sphere its radius, a cylinder (height, radius). Lengths are in m
 from __future__ import annotations
 
 import math
+import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -112,3 +114,26 @@ class AttachedObject:
     object: CollisionObject
     link: str
     touch_links: frozenset[str] = field(default_factory=frozenset)
+
+
+def write_mesh_file(
+    vertices: Sequence[Sequence[float]], triangles: Sequence[Sequence[int]], directory: Path,
+    where: str = "mesh",
+) -> Path:
+    """Write a triangle mesh as a Wavefront .obj file in `directory` and return its path.
+
+    MuJoCo reads meshes only from files; a mesh given as data (a shape_msgs/Mesh, a model of
+    the running world) goes through one. Raises PlanningSceneError, naming `where`, for a mesh
+    MuJoCo could not take: under 4 vertices, no triangle, or an index out of range.
+    """
+    if len(vertices) < 4 or not len(triangles):
+        raise PlanningSceneError(f"{where}: a mesh needs at least 4 vertices and a triangle")
+    count = len(vertices)
+    if any(not 0 <= int(k) < count for t in triangles for k in t):
+        raise PlanningSceneError(f"{where}: a triangle index is out of range 0..{count - 1}")
+    lines = [f"v {float(x)!r} {float(y)!r} {float(z)!r}" for x, y, z in vertices]
+    lines += [f"f {int(a) + 1} {int(b) + 1} {int(c) + 1}" for a, b, c in triangles]
+    fd, name = tempfile.mkstemp(suffix=".obj", dir=directory)
+    with open(fd, "w", encoding="ascii") as out:
+        out.write("\n".join(lines) + "\n")
+    return Path(name)

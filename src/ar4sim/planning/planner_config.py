@@ -12,6 +12,7 @@ import difflib
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from dataclasses import replace as replace_field
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -232,6 +233,37 @@ PLANNER_TYPES: Mapping[str, PlannerType] = MappingProxyType(
     }
 )
 
+# Value ranges of OMPL parameters, by OMPL name: (lowest, highest, lowest excluded). OMPL throws
+# for some values outside them (KPIECE's border fraction, FMT's radius multiplier), takes others
+# and misbehaves (a negative range or goal bias); integer parameters are unsigned in OMPL, so
+# every integer one is at least 0. Checked when a config is built, so that a bad value is refused
+# where it is given (the file, set_planner_params) instead of failing a later plan.
+PARAMETER_BOUNDS: Mapping[str, tuple[float, float, bool]] = MappingProxyType(
+    {
+        "range": (0.0, math.inf, False),
+        "goal_bias": (0.0, 1.0, False),
+        "border_fraction": (0.0, 1.0, True),
+        "failed_expansion_score_factor": (0.0, 1.0, True),
+        "min_valid_path_fraction": (0.0, 1.0, False),
+        "rewire_factor": (0.0, math.inf, True),
+        "prune_threshold": (0.0, 1.0, False),
+        "prune_threshold_as_fractional_cost_change": (0.0, 1.0, False),
+        "radius_multiplier": (0.0, math.inf, True),
+        "temp_change_factor": (0.0, math.inf, True),
+        "min_temperature": (0.0, math.inf, False),
+        "init_temperature": (0.0, math.inf, False),
+        "frontier_threshold": (0.0, math.inf, False),
+        "frontier_node_ratio": (0.0, 1.0, False),
+        "k_constant": (0.0, math.inf, False),
+        "cost_threshold": (0.0, math.inf, False),
+        "epsilon": (0.0, math.inf, False),
+        "estimated_dimension": (0.0, math.inf, False),
+        "stretch_factor": (1.0, math.inf, False),
+        "sparse_delta_fraction": (0.0, 1.0, True),
+        "dense_delta_fraction": (0.0, 1.0, True),
+    }
+)
+
 DEFAULT_PLANNER_TYPE = "geometric::RRTConnect"
 """What a group plans with when it names no default config, as MoveIt does."""
 
@@ -447,6 +479,85 @@ class OmplPipelineConfig:
                 f"configured groups: {sorted(self.groups)}{_suggest(name, list(self.groups))}"
             ) from None
 
+    # -- get_planner_params / set_planner_params ------------------------------------------------
+
+    def lookup(self, key: str) -> PlannerConfig | None:
+        """Return the config of MoveIt's config map under `key`, None if there is none.
+
+        The keys are the planner ids: `<group>` (the group default) and `<group>[<config>]`.
+        """
+        group, name = _split_key(key)
+        planning = self.groups.get(group)
+        if planning is None:
+            return None
+        if name is None:
+            return planning.default_planner_config
+        return next((c for c in planning.planner_configs if c.name == name), None)
+
+    def planner_params(self, planner_config: str, group: str = "") -> dict[str, str]:
+        """Return what `get_planner_params` answers: the key/value strings of a config.
+
+        As MoveIt does: the entry `planner_config` of the config map, then (when `group` is
+        given) the entry `<group>[<planner_config>]` merged in without overriding a key the
+        first gave; {} when neither exists.
+        """
+        merged: dict[str, str] = {}
+        keys = [planner_config] + ([f"{group}[{planner_config}]"] if group else [])
+        for key in keys:
+            found = self.lookup(key)
+            if found is not None:
+                for name, text in found.as_strings().items():
+                    merged.setdefault(name, text)
+        return merged
+
+    def with_planner_params(
+        self, planner_config: str, group: str, params: Mapping[str, str], *, replace: bool = False
+    ) -> OmplPipelineConfig:
+        """Return a copy with one config's parameters set, as `set_planner_params` writes them.
+
+        The config is `<group>[<planner_config>]`, or the key `planner_config` itself when
+        `group` is empty (`ar_manipulator` is the group default). `replace` drops the config's
+        current parameters first (then `type` must be given). A config name the group does not
+        have yet is added to it (it needs a `type`). Every value is checked as the file's are;
+        PlannerConfigError says which key, value or config was refused and what is valid.
+        """
+        key = f"{group}[{planner_config}]" if group else planner_config
+        where = f"set_planner_params {key}"
+        group_name, name = _split_key(key)
+        planning = self.groups.get(group_name)
+        if planning is None or name == "":
+            raise PlannerConfigError(
+                f"{where}: no such planner config; valid: {self.planner_ids()}"
+                f"{_suggest(key, self.planner_ids())}"
+            )
+        current = self.lookup(key)
+        entry: dict[str, object] = {} if replace or current is None else _entry_of(current)
+        new_type = PLANNER_TYPES.get(str(params.get("type", "")).strip())
+        if current is not None and new_type is not None and new_type != current.planner_type:
+            # The old type's parameters that the new type lacks go with the old type.
+            for old_key in current.parameters:
+                if old_key not in new_type.parameters:
+                    entry.pop(old_key, None)
+        entry.update({str(k): v for k, v in params.items()})
+        if "type" not in entry:
+            raise PlannerConfigError(
+                f"{where}: a {'replaced' if replace else 'new'} config needs a 'type' "
+                f"(e.g. {DEFAULT_PLANNER_TYPE!r})"
+            )
+        if isinstance(entry["type"], str):
+            entry["type"] = entry["type"].strip()
+        built = _planner_config(current.name if current is not None else str(name), entry, where)
+        if name is None:
+            planning = replace_field(planning, default_planner_config=built)
+        elif current is None:
+            planning = replace_field(planning, planner_configs=(*planning.planner_configs, built))
+        else:
+            planning = replace_field(planning, planner_configs=tuple(
+                built if c.name == name else c for c in planning.planner_configs))
+        groups = dict(self.groups)
+        groups[group_name] = planning
+        return replace_field(self, groups=MappingProxyType(groups))
+
     def check_groups(self, group_names: Sequence[str], srdf_source: str = "the SRDF") -> None:
         """Fail if a configured group is not one of `group_names` (the SRDF's groups)."""
         unknown = sorted(set(self.groups) - set(group_names))
@@ -455,6 +566,29 @@ class OmplPipelineConfig:
                 f"{self.source}: groups {unknown} are not planning groups of {srdf_source}; "
                 f"its groups: {sorted(group_names)}"
             )
+
+
+def _split_key(key: str) -> tuple[str, str | None]:
+    """Return (group, config name) of a config-map key; None as the name of `<group>` itself."""
+    if key.endswith("]") and "[" in key:
+        group, _, name = key[:-1].partition("[")
+        return group, name
+    return key, None
+
+
+def _entry_of(config: PlannerConfig) -> dict[str, object]:
+    """Return `config` as the mapping of a planner_configs entry (what parsing built it from)."""
+    entry: dict[str, object] = {
+        "type": config.planner_type.name,
+        **config.parameters,
+        "simplify_solutions": config.simplify_solutions,
+        "interpolate": config.interpolate,
+    }
+    if config.longest_valid_segment_fraction is not None:
+        entry["longest_valid_segment_fraction"] = config.longest_valid_segment_fraction
+    if config.projection_evaluator is not None:
+        entry["projection_evaluator"] = config.projection_evaluator
+    return entry
 
 
 def load_ompl_config(path: str | Path) -> OmplPipelineConfig:
@@ -589,7 +723,10 @@ def _planner_config(name: str, entry: object, where: str) -> PlannerConfig:
         if key in CONTEXT_KEYS:
             context[key] = coerce(value, CONTEXT_KEYS[key].kind, f"{where}.{key}")
         elif key in planner_type.parameters:
-            parameters[key] = coerce(value, planner_type.parameters[key].kind, f"{where}.{key}")
+            kind = planner_type.parameters[key].kind
+            parameters[key] = _within_bounds(
+                key, coerce(value, kind, f"{where}.{key}"), kind, f"{where}.{key}"
+            )
         elif key in GROUP_KEYS and key not in ("default_planner_config", "planner_configs"):
             context[key] = coerce(value, GROUP_KEYS[key].kind, f"{where}.{key}")
         else:
@@ -611,6 +748,23 @@ def _planner_config(name: str, entry: object, where: str) -> PlannerConfig:
         context,
         where,
     )
+
+
+def _within_bounds(
+    name: str, value: ParameterValue, kind: type[Any], where: str
+) -> ParameterValue:
+    """Return `value` if OMPL can take it for parameter `name`, else raise naming the range."""
+    if kind is int and isinstance(value, int) and value < 0:
+        raise PlannerConfigError(f"{where}: OMPL takes an integer ≥ 0, found {value!r}")
+    bounds = PARAMETER_BOUNDS.get(name)
+    if bounds is None or kind is not float or isinstance(value, bool):
+        return value
+    low, high, low_open = bounds
+    number = float(value)  # type: ignore[arg-type]
+    if number < low or (low_open and number == low) or number > high:
+        interval = f"{'(' if low_open else '['}{low:g}, {high:g}{']' if high != math.inf else ')'}"
+        raise PlannerConfigError(f"{where}: must be in {interval}, found {value!r}")
+    return value
 
 
 def _with_group_settings(

@@ -103,6 +103,7 @@ class PlanningScene:
         }
         self._robots: dict[str, _Robot] = {}
         self._objects: dict[str, CollisionObject] = {}
+        self._world_models: dict[str, CollisionObject] = {}
         self._attached: dict[str, AttachedObject] = {}
         self._compiled: CollisionModel | None = None
         self._checker: StateValidityChecker | None = None
@@ -238,8 +239,41 @@ class PlanningScene:
         """Return the world objects by id, poses in the scene frame."""
         return dict(self._objects)
 
+    # -- the world's own models ----------------------------------------------------------------
+
+    def set_world_models(self, models: Sequence[CollisionObject]) -> None:
+        """Replace the obstacles the running world holds (its SDF models), poses in scene frame.
+
+        They are the world's, not a client's: `objects()`, `remove_object` and `clear_objects`
+        do not see them, and no client object may take one of their ids.
+        """
+        fresh = {m.id: m for m in models}
+        if len(fresh) != len(models):
+            raise PlanningSceneError("world models need distinct ids")
+        clash = sorted(set(fresh) & (set(self._objects) | set(self._attached)))
+        if clash:
+            raise PlanningSceneError(
+                f"world models {clash} have the ids of client objects; world models are named "
+                "<model>::<link> and client objects may not use those names")
+        same_shapes = set(fresh) == set(self._world_models) and all(
+            fresh[k].shapes == self._world_models[k].shapes for k in fresh)
+        self._world_models = fresh
+        if not same_shapes:
+            self._invalidate()
+        elif self._checker is not None:
+            for model in fresh.values():
+                self._checker.set_object_pose(model.id, model.pose)
+
+    def world_models(self) -> dict[str, CollisionObject]:
+        """Return the world's own obstacles by id, poses in the scene frame."""
+        return dict(self._world_models)
+
     def _world_object(self, object_id: str) -> CollisionObject:
         obj = self._objects.get(object_id)
+        if obj is None and object_id in self._world_models:
+            raise PlanningSceneError(
+                f"{object_id!r} is a model of the running world: it follows the world and "
+                "cannot be moved, removed or attached through the planning scene")
         if obj is None:
             raise PlanningSceneError(
                 f"no world object {object_id!r}; valid: {', '.join(self._objects) or 'none'}"
@@ -247,10 +281,12 @@ class PlanningScene:
         return obj
 
     def _check_object_id(self, object_id: str) -> None:
-        if object_id in self._links or object_id == self.frame or "/" in object_id:
+        if (object_id in self._links or object_id == self.frame or "/" in object_id
+                or object_id in self._world_models):
             raise PlanningSceneError(
                 f"object id {object_id!r} is reserved: ids may not name an arm link, the scene"
-                " frame, or hold '/' (other robots' links are named robot/link)"
+                " frame or a model of the world (<model>::<link>), or hold '/' (other robots'"
+                " links are named robot/link)"
             )
 
     def _in_scene(self, pose: Pose, frame: str) -> Pose:
@@ -375,7 +411,7 @@ class PlanningScene:
                     OtherRobot(rid, r.model, self.placement.inverse().compose(r.placement))
                     for rid, r in sorted(self._robots.items())
                 ),
-                objects=tuple(self._objects.values()),
+                objects=(*self._objects.values(), *self._world_models.values()),
                 attached=tuple(self._attached.values()),
             )
             self._compiled = build_collision_model(layout)
@@ -385,7 +421,7 @@ class PlanningScene:
         checker.set_joint_positions(self._arm_positions)
         for rid, robot in self._robots.items():
             checker.set_joint_positions({f"{rid}/{k}": v for k, v in robot.positions.items()})
-        for obj in self._objects.values():
+        for obj in (*self._objects.values(), *self._world_models.values()):
             checker.set_object_pose(obj.id, obj.pose)
 
     def _invalidate(self) -> None:

@@ -13,7 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from ar4sim.planning.cartesian import CartesianRequest
 from ar4sim.planning.errors import PlanningError
+from ar4sim.planning.kinematics import pose_matrix
 from ar4sim.planning.pipeline import (
     Constraints,
     JointConstraint,
@@ -177,6 +179,28 @@ def plan_request_from_msg(msg: Any, start: Mapping[str, float]) -> PlanRequest:
         pipeline_id=str(msg.pipeline_id),
         num_planning_attempts=int(msg.num_planning_attempts),
         allowed_planning_time_s=float(msg.allowed_planning_time),
+        max_velocity_scaling_factor=float(msg.max_velocity_scaling_factor),
+        max_acceleration_scaling_factor=float(msg.max_acceleration_scaling_factor),
+    )
+
+
+def cartesian_request_from_msg(msg: Any, start: Mapping[str, float]) -> CartesianRequest:
+    """Return a GetCartesianPath request as the planner's, from the full `start` state.
+
+    The waypoints stay in `header.frame_id` (the planner resolves the frame); the fields
+    MoveIt ignores (`prismatic_jump_threshold`, `revolute_jump_threshold`,
+    `cartesian_speed_limited_link`, `max_cartesian_speed`) are not carried.
+    """
+    return CartesianRequest(
+        group=str(msg.group_name),
+        start=dict(start),
+        waypoints=tuple(pose_matrix(pose_from_msg(w)) for w in msg.waypoints),
+        max_step_m=float(msg.max_step),
+        frame_id=str(msg.header.frame_id),
+        link=str(msg.link_name),
+        jump_threshold=float(msg.jump_threshold),
+        avoid_collisions=bool(msg.avoid_collisions),
+        path_constraints=constraints_from_msg(msg.path_constraints, "path_constraints"),
         max_velocity_scaling_factor=float(msg.max_velocity_scaling_factor),
         max_acceleration_scaling_factor=float(msg.max_acceleration_scaling_factor),
     )

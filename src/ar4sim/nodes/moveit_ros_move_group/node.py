@@ -11,9 +11,10 @@ collision objects: no client operation on collision objects (REMOVE with an empt
 scene, `planning_scene_world`) can touch them.
 
 Offered (relative names): actions `move_action`, `execute_trajectory`; services
-`plan_kinematic_path`, `compute_ik`, `compute_fk`, `check_state_validity`,
-`query_planner_interface`, `get_planning_scene`, `apply_planning_scene`; topics
-`display_planned_path` (after every successful plan), `monitored_planning_scene`;
+`plan_kinematic_path`, `compute_ik`, `compute_fk`, `compute_cartesian_path`,
+`check_state_validity`, `query_planner_interface`, `get_planner_params`, `set_planner_params`,
+`clear_octomap`, `get_planning_scene`, `apply_planning_scene`; topics `display_planned_path`
+(after every successful plan and every non-empty Cartesian path), `monitored_planning_scene`;
 subscriptions `joint_states`, `trajectory_execution_event`, `collision_object`,
 `attached_collision_object`, `planning_scene`, `planning_scene_world` (scene_interface.py).
 Plan-only failures answer FAILURE (99999) as upstream, or the pipeline's own code with
@@ -32,6 +33,7 @@ import numpy as np
 
 from ar4sim.nodes.moveit_ros_move_group.conversions import (
     ConversionError,
+    cartesian_request_from_msg,
     joint_positions,
     matrix_pose_msg,
     merged_state,
@@ -53,9 +55,11 @@ from ar4sim.nodes.moveit_ros_move_group.scene_interface import (
     SceneInterface,
     publish_hz,
 )
-from ar4sim.nodes.moveit_ros_move_group.world_feed import OtherArm, WorldFeed, own_model_name
+from ar4sim.nodes.moveit_ros_move_group.world_feed import WorldFeed, WorldView, own_model_name
+from ar4sim.planning.cartesian import CartesianPlanner
 from ar4sim.planning.errors import PlanningError
 from ar4sim.planning.pipeline import MotionPlanner, PlanResult
+from ar4sim.planning.planner_config import PlannerConfigError
 
 if TYPE_CHECKING:
     from ar4sim.graph import Context, ServerGoalHandle
@@ -72,6 +76,9 @@ PATH_RESOLUTION_RAD = 0.05
 DEFAULT_REPLAN_ATTEMPTS = 5
 RETRY_ON = (ErrorCode.PLANNING_FAILED, ErrorCode.INVALID_MOTION_PLAN,
             ErrorCode.UNABLE_TO_AQUIRE_SENSOR_DATA)
+# The world object id MoveIt keeps an octomap under (PlanningScene::OCTOMAP_NS).
+OCTOMAP_ID = "<octomap>"
+COLLISION_OBJECT_REMOVE = 1
 
 
 class MoveGroupError(Exception):
@@ -142,6 +149,8 @@ class MoveGroup:
             raise
         self.scene_lock = threading.Lock()
         self.kinematics_lock = threading.Lock()
+        # set_planner_params reads, changes and swaps the planner configs: one at a time.
+        self.planner_params_lock = threading.Lock()
         self._current: dict[str, float] = {}
         self._state_seen = threading.Event()
         self._placements: dict[str, Any] = {}
@@ -154,12 +163,16 @@ class MoveGroup:
             "moveit_msgs/msg/DisplayTrajectory", "display_planned_path", 10)
         self.executor_arm = ArmExecutor(node, self.params.controllers,
                                         self._execution_settings(), self.current_positions)
-        self.world = WorldFeed(node, own_model_name(node.get_namespace()),
-                               self.scene.group_joints, self._on_world)
         self._serve(group)
         self.scene_interface = SceneInterface(
             self.scene, self.scene_lock, self.store, self.log,
             SceneHooks(self._known_state, self.scene.set_positions), self.urdf.name)
+        self.world = WorldFeed(node, own_model_name(node.get_namespace()),
+                               self.scene.group_joints, self._on_world,
+                               mesh_dir=self.scene_interface.mesh_dir)
+        for pipeline in self.params.unavailable_pipelines:
+            self.log.warning(f"planning pipeline '{pipeline}' is configured but not available "
+                             f"here; requests for it are refused (plan with 'ompl')")
         self.scene_interface.offer(node, group, scene_hz)
         self.executor = MultiThreadedExecutor(num_threads=8)
         self.executor.add_node(node)
@@ -190,6 +203,7 @@ class MoveGroup:
                           "robot_description_planning.joint_limits"), TotgSettings())
         self.planners = from_parameters(flat, namespace=params.default_planning_pipeline)
         self.planner = MotionPlanner(self.scene, self.kinematics, timing, self.planners)
+        self.cartesian = CartesianPlanner(self.planner, self.kinematics, timing)
         self.joints = tuple(self.scene.positions())
 
     def _execution_settings(self) -> Any:
@@ -219,9 +233,14 @@ class MoveGroup:
             "plan_kinematic_path": ("moveit_msgs/srv/GetMotionPlan", self._srv_plan),
             "compute_ik": ("moveit_msgs/srv/GetPositionIK", self._srv_ik),
             "compute_fk": ("moveit_msgs/srv/GetPositionFK", self._srv_fk),
+            "compute_cartesian_path": ("moveit_msgs/srv/GetCartesianPath",
+                                       self._srv_cartesian),
             "check_state_validity": ("moveit_msgs/srv/GetStateValidity", self._srv_validity),
             "query_planner_interface": ("moveit_msgs/srv/QueryPlannerInterfaces",
                                         self._srv_planners),
+            "get_planner_params": ("moveit_msgs/srv/GetPlannerParams", self._srv_get_params),
+            "set_planner_params": ("moveit_msgs/srv/SetPlannerParams", self._srv_set_params),
+            "clear_octomap": ("std_srvs/srv/Empty", self._srv_clear_octomap),
         }
         for name, (srv_type, callback) in services.items():
             if not _known_service(self.store, srv_type):
@@ -235,10 +254,13 @@ class MoveGroup:
         deadline = time.monotonic() + first_world_wait_s
         while not self.world.poll_once() and time.monotonic() < deadline:
             time.sleep(0.2)
-        if not self.world.latest:
+        if not self.world.found_own_arm:
             self.log.warning(
-                f"no other arm found in the world (this arm is model "
-                f"'{self.world.own_model}'); planning sees this arm alone until one appears")
+                f"this arm (model '{self.world.own_model}') is not in a running world; planning "
+                "sees no other arm and no world model until it appears")
+        elif not self.world.latest:
+            self.log.info("no other arm in the world: planning around this arm's own links and "
+                          f"{len(self.world.latest_models)} world model links")
         self.world.start()
 
     def close(self) -> None:
@@ -276,11 +298,11 @@ class MoveGroup:
             finally:
                 self.scene_lock.release()
 
-    def _on_world(self, arms: list[OtherArm]) -> None:
+    def _on_world(self, view: WorldView) -> bool:
         if not self.scene_lock.acquire(blocking=False):
-            return  # the next poll, 10 ms later, brings the same or newer
+            return False  # planning holds the scene: the next poll, 10 ms later, offers it again
         try:
-            for arm in arms:
+            for arm in view.arms:
                 if self._placements.get(arm.robot_id) != arm.placement:
                     self.scene.add_robot(arm.robot_id, self.urdf, arm.placement, arm.positions)
                     self._placements[arm.robot_id] = arm.placement
@@ -290,8 +312,15 @@ class MoveGroup:
                     self.scene.set_robot_positions(arm.robot_id, arm.positions)
         except PlanningError as exc:
             self.log.warning(f"other arm not taken into the scene: {exc}")
+        try:
+            if view.models != tuple(self.scene.world_models().values()):
+                self.scene.set_world_models(view.models)
+                self.scene_interface.world_models_changed()
+        except PlanningError as exc:
+            self.log.warning(f"the world's models not taken into the scene: {exc}")
         finally:
             self.scene_lock.release()
+        return True
 
     def _on_execution_event(self, msg: Any) -> None:
         if str(msg.data) == "stop":
@@ -556,11 +585,103 @@ class MoveGroup:
         response.contacts = contacts
         return response
 
+    def _srv_cartesian(self, request: Any, response: Any) -> Any:
+        state = self._request_state(request.start_state)
+        response.start_state = robot_state_msg(self.store, state)
+        try:
+            cartesian = cartesian_request_from_msg(request, state)
+        except ConversionError as exc:
+            self.log.error(f"compute_cartesian_path: {exc}")
+            response.error_code = error_code_msg(self.store, ErrorCode.FAILURE)
+            return response
+        link = cartesian.link or self.kinematics.tip_link
+        reference = "link" if cartesian.frame_id == link else "global"
+        self.log.info(
+            f"Attempting to follow {len(cartesian.waypoints)} waypoints for link '{link}' using "
+            f"a step of {cartesian.max_step_m:g} m and jump threshold "
+            f"{cartesian.jump_threshold:g} (in {reference} reference frame)")
+        if cartesian.jump_threshold > 0.0:
+            # Deprecated in Jazzy and ignored by its move_group; the branch-flip guard of
+            # planning/cartesian.py stands in for it.
+            self.log.warning("jump_threshold is deprecated and not applied")
+        with self.scene_lock:
+            result = self.cartesian.compute(cartesian)
+        response.fraction = float(result.fraction)
+        response.error_code = error_code_msg(self.store, result.error_code)
+        if not result.success:
+            self.log.error(f"compute_cartesian_path failed ({result.error_code}): "
+                           f"{result.message}")
+            return response
+        response.start_state = robot_state_msg(self.store, result.path.start)
+        if result.path.points:
+            response.solution = robot_trajectory_msg(self.store, result.path)
+            self._publish_display(result.path)
+        self.log.info(f"Computed Cartesian path with {len(result.path.points)} points "
+                      f"(followed {100.0 * result.fraction:g}% of requested trajectory)")
+        return response
+
     def _srv_planners(self, _request: Any, response: Any) -> Any:
         response.planner_interfaces = [self.store.new(
             "moveit_msgs/msg/PlannerInterfaceDescription", name="OMPL",
             pipeline_id=self.params.default_planning_pipeline,
-            planner_ids=list(self.planners.planner_ids()))]
+            planner_ids=list(self.planner.planners.planner_ids()))]
+        return response
+
+    def _known_pipeline(self, pipeline_id: str) -> bool:
+        if pipeline_id in ("", self.params.default_planning_pipeline):
+            return True
+        self.log.error(f"Pipeline '{pipeline_id}' does not exist; valid: "
+                       f"'{self.params.default_planning_pipeline}' (or '')")
+        return False
+
+    def _srv_get_params(self, request: Any, response: Any) -> Any:
+        if not self._known_pipeline(str(request.pipeline_id)):
+            return response  # as MoveIt: empty params
+        params = self.planner.planners.planner_params(str(request.planner_config),
+                                                      str(request.group))
+        keys = sorted(params)  # MoveIt answers from a std::map
+        response.params = self.store.new("moveit_msgs/msg/PlannerParams", keys=keys,
+                                         values=[params[k] for k in keys])
+        return response
+
+    def _srv_set_params(self, request: Any, response: Any) -> Any:
+        keys = [str(k) for k in request.params.keys]
+        values = [str(v) for v in request.params.values]
+        if len(keys) != len(values):
+            self.log.error("Number of parameter names does not match the number of parameters "
+                           f"({len(keys)} keys, {len(values)} values)")
+            return response
+        if not self._known_pipeline(str(request.pipeline_id)):
+            return response
+        config, group = str(request.planner_config), str(request.group)
+        with self.planner_params_lock:
+            try:
+                updated = self.planner.planners.with_planner_params(
+                    config, group, dict(zip(keys, values, strict=True)),
+                    replace=bool(request.replace))
+                self.planner.set_planners(updated)
+            except PlannerConfigError as exc:
+                # A value OMPL cannot take is refused here rather than failing later plans.
+                self.log.error(f"{exc}; the config is unchanged")
+                return response
+            self.planners = updated
+        name = f"{group}[{config}]" if group else config
+        self.log.info(f"planner config {name} set: "
+                      + ", ".join(f"{k}={v}" for k, v in zip(keys, values, strict=True)))
+        return response
+
+    def _srv_clear_octomap(self, _request: Any, response: Any) -> Any:
+        # No octomap monitor runs here (no sensors); an octomap could only be a world object
+        # under MoveIt's reserved id, removed the way MoveIt's clearOctomap removes it.
+        with self.scene_lock:
+            held = OCTOMAP_ID in self.scene.objects()
+        if held:
+            self.scene_interface.apply_collision_object(self.store.new(
+                "moveit_msgs/msg/CollisionObject", id=OCTOMAP_ID,
+                operation=COLLISION_OBJECT_REMOVE))
+            self.log.info("octomap cleared")
+        else:
+            self.log.info("clear_octomap: the planning scene holds no octomap")
         return response
 
 

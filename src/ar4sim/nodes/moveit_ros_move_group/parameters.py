@@ -8,7 +8,7 @@ the parameter, what was found and what is valid.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -71,6 +71,8 @@ class MoveGroupParameters:
     allow_trajectory_execution: bool = True
     report_specific_error_codes: bool = False
     """ar4sim's opt-in: plan-only results carry the pipeline's code instead of FAILURE."""
+    unavailable_pipelines: tuple[str, ...] = ()
+    """Pipelines `planning_pipelines` names that this move_group does not plan with."""
 
 
 def unflatten(flat: Mapping[str, Any], prefix: str) -> dict[str, Any]:
@@ -173,6 +175,15 @@ def read_parameters(flat: Mapping[str, Any]) -> MoveGroupParameters:
         raise MoveGroupConfigError(
             f"parameter default_planning_pipeline: {pipeline!r} is not a pipeline here; "
             f"valid: {DEFAULT_PIPELINE}")
+    listed = flat.get("planning_pipelines", [DEFAULT_PIPELINE])
+    if isinstance(listed, str) or not isinstance(listed, Sequence) \
+            or not all(isinstance(p, str) for p in listed):
+        raise MoveGroupConfigError(
+            f"parameter planning_pipelines: expected a list of pipeline names, found {listed!r}")
+    if DEFAULT_PIPELINE not in listed:
+        raise MoveGroupConfigError(
+            f"parameter planning_pipelines: {list(listed)} lacks {DEFAULT_PIPELINE!r}, the "
+            "pipeline this move_group plans with")
     return MoveGroupParameters(
         robot_description=_text(flat, ROBOT_DESCRIPTION),
         robot_description_semantic=_text(flat, ROBOT_DESCRIPTION_SEMANTIC),
@@ -184,4 +195,5 @@ def read_parameters(flat: Mapping[str, Any]) -> MoveGroupParameters:
         default_planning_pipeline=str(pipeline),
         allow_trajectory_execution=bool(flat.get("allow_trajectory_execution", True)),
         report_specific_error_codes=bool(flat.get("report_specific_error_codes", False)),
+        unavailable_pipelines=tuple(p for p in listed if p != DEFAULT_PIPELINE),
     )

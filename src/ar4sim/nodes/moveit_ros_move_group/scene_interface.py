@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 from ar4sim.nodes.moveit_ros_move_group.conversions import ConversionError, pose_from_msg
 from ar4sim.planning.collision import AllowedCollisionMatrix
 from ar4sim.planning.errors import PlanningError
-from ar4sim.planning.objects import CollisionObject, Shape
+from ar4sim.planning.objects import CollisionObject, PlanningSceneError, Shape, write_mesh_file
 from ar4sim.sim.pose import Pose
 
 if TYPE_CHECKING:
@@ -116,16 +116,10 @@ def shapes_from_msg(msg: Any, mesh_dir: Path) -> tuple[Shape, ...]:
 def _write_obj(mesh: Any, mesh_dir: Path, where: str, index: int) -> Path:
     vertices = [(float(v.x), float(v.y), float(v.z)) for v in mesh.vertices]
     triangles = [tuple(int(k) for k in t.vertex_indices) for t in mesh.triangles]
-    if len(vertices) < 4 or not triangles:
-        raise SceneMessageError(f"{where}: mesh {index} needs ≥ 4 vertices and a triangle")
-    if any(k >= len(vertices) for t in triangles for k in t):
-        raise SceneMessageError(f"{where}: mesh {index} has a triangle index out of range")
-    lines = [f"v {x} {y} {z}" for x, y, z in vertices]
-    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in triangles]
-    fd, name = tempfile.mkstemp(suffix=".obj", dir=mesh_dir)
-    with open(fd, "w", encoding="ascii") as out:
-        out.write("\n".join(lines) + "\n")
-    return Path(name)
+    try:
+        return write_mesh_file(vertices, triangles, mesh_dir, f"{where}: mesh {index}")
+    except PlanningSceneError as exc:
+        raise SceneMessageError(str(exc)) from exc
 
 
 def acm_from_msg(msg: Any) -> AllowedCollisionMatrix:
@@ -226,11 +220,20 @@ class SceneInterface:
         self._published_version = -1
         self._published_state: dict[str, float] | None = None
 
+    @property
+    def mesh_dir(self) -> Path:
+        """Return the folder for the mesh files of this scene (removed by `close`)."""
+        return Path(self._mesh_dir.name)
+
     def close(self) -> None:
         """Remove the mesh files this interface wrote."""
         self._mesh_dir.cleanup()
 
     # -- applying -----------------------------------------------------------------------------
+
+    def world_models_changed(self) -> None:
+        """Count a change of the world's own models (the caller holds the lock and set them)."""
+        self._changed(full=True)
 
     def _changed(self, full: bool = False) -> None:
         self.version += 1
@@ -405,9 +408,12 @@ class SceneInterface:
                 msg.robot_state = self._state_msg(bool(bits & ROBOT_STATE_ATTACHED_OBJECTS))
             if bits & (WORLD_OBJECT_NAMES | WORLD_OBJECT_GEOMETRY):
                 geometry = bool(bits & WORLD_OBJECT_GEOMETRY)
+                # The running world's own models come too (ids `<model>::<link>`), so that a
+                # viewer draws what planning avoids; clients cannot remove them.
                 msg.world.collision_objects = [
                     self._with_type(object_msg(store, o, MODEL_FRAME, geometry))
-                    for o in self.scene.objects().values()]
+                    for o in (*self.scene.objects().values(),
+                              *self.scene.world_models().values())]
             if bits & ALLOWED_COLLISION_MATRIX:
                 msg.allowed_collision_matrix = acm_msg(store, self.scene.allowed_collision_matrix())
             if bits & LINK_PADDING_AND_SCALING:

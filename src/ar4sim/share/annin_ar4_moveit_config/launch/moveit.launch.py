@@ -1,0 +1,154 @@
+"""MoveIt for one AR4 (the real arm's driver, or annin_ar4_gazebo's gazebo.launch.py): move_group,
+an RViz and, on request, MoveIt Servo.
+
+Run it next to whatever drives the arm; give `use_sim_time:=True` for a simulated one. Two
+pipelines are configured, as on the real arm: OMPL (the default) and Pilz.
+"""
+
+import os
+
+import yaml
+from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
+from launch.substitutions import (
+    Command,
+    FindExecutable,
+    LaunchConfiguration,
+    PathJoinSubstitution,
+)
+from launch_ros.actions import Node
+from launch_ros.parameter_descriptions import ParameterFile
+from launch_ros.substitutions import FindPackageShare
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch_param_builder import ParameterBuilder
+
+PACKAGE = "annin_ar4_moveit_config"
+
+
+def config_yaml(relative_path):
+    """The dict of a YAML file of this package, read now (as the launch loads)."""
+    with open(os.path.join(get_package_share_directory(PACKAGE), relative_path),
+              encoding="utf-8") as handle:
+        return yaml.safe_load(handle)
+
+
+def substituted_file(relative_path):
+    """A parameters file of this package whose `$(var tf_prefix)` keys get filled."""
+    return ParameterFile(PathJoinSubstitution([FindPackageShare(PACKAGE), relative_path]),
+                         allow_substs=True)
+
+
+def xacro(package, relative_path, *arguments):
+    """The text xacro makes of `package/relative_path` with `name:=value` arguments."""
+    words = [PathJoinSubstitution([FindExecutable(name="xacro")]), " ",
+             PathJoinSubstitution([FindPackageShare(package), relative_path])]
+    for name, value in arguments:
+        words += [f" {name}:=", value]
+    return Command(words)
+
+
+def generate_launch_description():
+    use_sim_time = LaunchConfiguration("use_sim_time")
+    include_gripper = LaunchConfiguration("include_gripper")
+    ar_model = LaunchConfiguration("ar_model")
+    tf_prefix = LaunchConfiguration("tf_prefix")
+
+    arguments = [
+        DeclareLaunchArgument("use_sim_time", default_value="False",
+                              description="Use the simulation's clock (True for a simulated arm)"),
+        DeclareLaunchArgument("tf_prefix", default_value="",
+                              description="Prefix of the arm's link and joint names"),
+        DeclareLaunchArgument("include_gripper", default_value="True",
+                              choices=["True", "False"],
+                              description="Whether the arm has the gripper"),
+        DeclareLaunchArgument("rviz_config_file",
+                              default_value=PathJoinSubstitution(
+                                  [FindPackageShare(PACKAGE), "rviz", "moveit.rviz"]),
+                              description="RViz configuration to open"),
+        DeclareLaunchArgument("ar_model", default_value="mk3", choices=["mk1", "mk2", "mk3"],
+                              description="Model of the arm"),
+        DeclareLaunchArgument("moveit_servo", default_value="False", choices=["True", "False"],
+                              description="Also start MoveIt Servo"),
+    ]
+
+    robot_description = {"robot_description": xacro(
+        "annin_ar4_description", "urdf/ar.urdf.xacro",
+        ("ar_model", ar_model), ("tf_prefix", tf_prefix), ("include_gripper", include_gripper))}
+    robot_description_semantic = {"robot_description_semantic": xacro(
+        PACKAGE, "srdf/ar.srdf.xacro", ("name", ar_model), ("tf_prefix", tf_prefix),
+        ("include_gripper", include_gripper))}
+    robot_description_kinematics = {
+        "robot_description_kinematics": config_yaml("config/kinematics.yaml")}
+    joint_limits = substituted_file("config/joint_limits.yaml")
+    planning_pipelines = {
+        "default_planning_pipeline": "ompl",
+        "planning_pipelines": ["ompl", "pilz"],
+        "ompl": config_yaml("config/ompl_planning.yaml"),
+        "pilz": config_yaml("config/pilz_planning.yaml"),
+    }
+    trajectory_execution = {
+        "moveit_manage_controllers": False,
+        "trajectory_execution.allowed_execution_duration_scaling": 1.2,
+        "trajectory_execution.allowed_goal_duration_margin": 0.5,
+        "trajectory_execution.allowed_start_tolerance": 0.01,
+    }
+    controller_manager = {
+        "moveit_controller_manager":
+            "moveit_simple_controller_manager/MoveItSimpleControllerManager"}
+    planning_scene_monitor = {
+        "publish_planning_scene": True,
+        "publish_geometry_updates": True,
+        "publish_state_updates": True,
+        "publish_transforms_updates": True,
+        "publish_robot_description_semantic": True,
+    }
+    clock = {"use_sim_time": use_sim_time}
+
+    move_group = Node(
+        package="moveit_ros_move_group",
+        executable="move_group",
+        output="screen",
+        # A later entry overrides an earlier one: the clock last.
+        parameters=[
+            robot_description,
+            robot_description_semantic,
+            robot_description_kinematics,
+            joint_limits,
+            planning_pipelines,
+            trajectory_execution,
+            controller_manager,
+            substituted_file("config/controllers.yaml"),
+            planning_scene_monitor,
+            clock,
+        ],
+    )
+    rviz = Node(
+        package="rviz2",
+        executable="rviz2",
+        output="log",
+        arguments=["-d", LaunchConfiguration("rviz_config_file")],
+        parameters=[robot_description, robot_description_semantic, planning_pipelines,
+                    robot_description_kinematics, clock],
+    )
+    servo = Node(
+        package="moveit_servo",
+        executable="servo_node",
+        output="screen",
+        condition=IfCondition(LaunchConfiguration("moveit_servo")),
+        parameters=[
+            {"moveit_servo": ParameterBuilder(PACKAGE).yaml(
+                "config/moveit_servo.yaml").to_dict()},
+            # The acceleration-limiting filter's period, and the group it limits.
+            {"update_period": 0.01},
+            {"planning_group_name": "ar_manipulator"},
+            robot_description,
+            robot_description_semantic,
+            robot_description_kinematics,
+            joint_limits,
+            planning_scene_monitor,
+            clock,
+        ],
+    )
+    return LaunchDescription(arguments + [move_group, rviz, servo])
