@@ -372,15 +372,21 @@ def test_unreachable_goal_ends_at_the_budget_without_a_solution(ar4: OmplPipelin
 def test_a_raising_validity_checker_counts_as_invalid_and_never_escapes(
     ar4: OmplPipelineConfig,
 ) -> None:
+    raised = 0
+
     def flaky(q: Sequence[float]) -> bool:
+        nonlocal raised
         if q[1] > 2.0:
+            raised += 1
             raise RuntimeError("scene not ready")
         return wall(q)
 
     config = ar4.group("ar_manipulator").default_planner_config
     result = plan(PlanningRequest(BOUNDS, flaky, START, GOAL, allowed_planning_time_s=2.0), config)
     assert result.status is PlanStatus.SOLVED, result.message
-    assert result.invalid_state_checks > 0
+    # Every raise was counted (how many there are is up to OMPL's sampling), and the path keeps
+    # out of where the checker raised.
+    assert result.invalid_state_checks == raised
     assert all(q[1] <= 2.0 for q in result.path)
 
     def broken(q: Sequence[float]) -> bool:
