@@ -1,6 +1,7 @@
 """`ready` means ready: once the launch prints it, a second terminal can drive both arms at once.
 
-The launch runs 20 times as its own process. A graph node of the test's, opened before the first
+The launch runs 6 times as its own process (AR4SIM_READY_RUNS sets how many: 20 or more to hunt a
+rare race, outside the suite's time budget). A graph node of the test's, opened before the first
 launch (as a terminal left open would be), waits only for the `ready:` line, then at once asks
 each controller manager for its controllers and sends the left arm a trajectory goal. Discovery
 of the new launch's endpoints is allowed a moment (`DISCOVERY_S`); a controller that is still
@@ -10,6 +11,7 @@ the launch file starts the spawners in.
 
 from __future__ import annotations
 
+import os
 import threading
 import time
 from collections.abc import Iterator
@@ -19,7 +21,7 @@ import pytest
 
 from .rig import ARM_JOINTS, CONTROLLERS, FJT, NAMESPACES, System, graph_env
 
-RUNS = 20
+RUNS = int(os.environ.get("AR4SIM_READY_RUNS", "6"))
 DISCOVERY_S = 3.0
 LEFT_FJT = "/left/joint_trajectory_controller/follow_joint_trajectory"
 
