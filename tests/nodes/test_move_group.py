@@ -208,6 +208,23 @@ def test_moveit_go_reaches_a_named_state_of_the_srdf(rig: tuple[System, Peer]) -
     assert max(abs(a - b) for a, b in zip(reached, expected, strict=True)) < 0.01, reached
 
 
+def test_the_gripper_group_opens_through_its_gripper_command_controller(
+    rig: tuple[System, Peer],
+) -> None:
+    system, peer = rig
+    arm_before = peer.arm("/left")
+    done = system.cli("moveit", "go", "left", "--group", "ar_gripper", "--named", "open").ok()
+    assert "go: SUCCESS" in done.stdout, done.explain()
+    # ar_gripper/open: jaw1 at 0.014 m, moved by gripper_controller's gripper_cmd; the arm stays.
+    time.sleep(0.3)  # the next joint state after the goal ended
+    jaws = peer.states["/left"]
+    assert jaws["gripper_jaw1_joint"] == pytest.approx(0.014, abs=1e-3)
+    assert jaws["gripper_jaw2_joint"] == pytest.approx(0.014, abs=1e-3)  # its mimic
+    assert peer.arm("/left") == pytest.approx(arm_before, abs=1e-3)
+    closed = system.cli("moveit", "go", "left", "--group", "ar_gripper", "--named", "closed").ok()
+    assert "go: SUCCESS" in closed.stdout, closed.explain()
+
+
 def test_moveit_plan_refuses_bad_goals_naming_what_is_valid(rig: tuple[System, Peer]) -> None:
     system, _peer = rig
     unknown = system.cli("moveit", "plan", "left", "--named", "nosuch")

@@ -252,6 +252,13 @@ def test_start_out_of_bounds_is_start_state_invalid(planner: MotionPlanner) -> N
     assert result.error_code == MoveItErrorCodes.START_STATE_INVALID
     assert "joint_2" in result.message and "out of bounds" in result.message
     assert result.points == ()
+    # A hair beyond the bound (a controller settling on it) starts on the bound instead.
+    upper = planner.scene.bounds[1].upper
+    resting = planner.plan(request(joint_goal(HOME), start=(0.0, upper + 5e-7, 0, 0, 0, 0)))
+    assert resting.success, resting.message
+    assert resting.points[0].positions[1] == upper
+    beyond = planner.plan(request(joint_goal(HOME), start=(0.0, upper + 1e-4, 0, 0, 0, 0)))
+    assert beyond.error_code == MoveItErrorCodes.START_STATE_INVALID
     unknown = planner.plan(PlanRequest(GROUP, {"joint_9": 0.0}, (joint_goal(HOME),)))
     assert unknown.error_code == MoveItErrorCodes.START_STATE_INVALID
     assert "joint_9" in unknown.message
@@ -470,3 +477,33 @@ def test_a_given_path_through_the_other_arm_is_an_invalid_motion_plan(
     wrong = planner.time_path(start, [LEFT_OF_IT, (0.0, 0.0)])
     assert wrong.error_code == MoveItErrorCodes.FAILURE
     assert "time parameterisation failed" in wrong.message
+
+
+def test_the_gripper_group_plans_in_the_same_scene_within_its_own_limits() -> None:
+    # One scene for the arm; the gripper's planner sees it through a group view.
+    text, urdf, srdf, limits = robot()
+    scene = PlanningScene(urdf, srdf, GROUP, joint_limits=limits)
+    gripper = scene.group_view("ar_gripper")
+    assert gripper.group_joints == ("gripper_jaw1_joint",)
+    assert (gripper.bounds[0].lower, gripper.bounds[0].upper) == (0.0, 0.014)
+    # kinematics.yaml has no solver for the gripper: joint goals need none.
+    kinematics = GroupKinematics(urdf, srdf, "ar_gripper", IkSettings())
+    timing = TimeOptimalParameterization(
+        motion_limits(urdf, gripper.group_joints, limits["joint_limits"]))
+    planner = MotionPlanner(gripper, kinematics, timing,
+                            load_ompl_config(CONFIG / "config" / "ompl_planning.yaml"))
+    goal = Constraints(joints=(JointConstraint("gripper_jaw1_joint", 0.014, 1e-4, 1e-4),))
+    result = planner.plan(PlanRequest("ar_gripper", {"gripper_jaw1_joint": 0.0}, (goal,)))
+    assert result.success, result.message
+    assert result.joint_names == ("gripper_jaw1_joint",)
+    assert result.points[-1].positions[0] == pytest.approx(0.014, abs=1e-4)
+    velocities = np.abs([p.velocities[0] for p in result.points])
+    accelerations = np.abs([p.accelerations[0] for p in result.points])
+    assert velocities.max() <= 0.05 * (1 + 1e-5)  # joint_limits.yaml: 0.05 m/s, 0.1 m/s²
+    assert accelerations.max() <= 0.1 * (1 + 1e-5)
+    # The arm's checks move the arm; the gripper's move only the jaws.
+    assert planner.plan(PlanRequest(GROUP, {}, (goal,))).error_code != MoveItErrorCodes.SUCCESS
+    # A target beyond the jaw's travel is clamped onto it, as MoveIt does.
+    outside = Constraints(joints=(JointConstraint("gripper_jaw1_joint", 0.05, 1e-4, 1e-4),))
+    clamped = planner.plan(PlanRequest("ar_gripper", {"gripper_jaw1_joint": 0.0}, (outside,)))
+    assert clamped.success and clamped.points[-1].positions[0] == pytest.approx(0.014, abs=1e-9)

@@ -50,7 +50,7 @@ from ar4sim.planning.ompl_planner import (
 )
 from ar4sim.planning.ompl_planner import PlanResult as OmplResult
 from ar4sim.planning.planner_config import OmplPipelineConfig, PlannerConfig, PlannerConfigError
-from ar4sim.planning.scene import PlanningScene
+from ar4sim.planning.scene import GroupScene, PlanningScene
 from ar4sim.planning.time_parameterization import (
     TimedPoint,
     TimeOptimalParameterization,
@@ -82,6 +82,8 @@ _FRACTION_REFINEMENT = 4.0
 # The timed path is checked with no joint moving more than this (rad) between checked states:
 # about 1.5 mm at the AR4's full reach.
 VALIDATION_RESOLUTION = 0.002
+# How far (rad or m) a start state may lie beyond a joint's bound and be put on it.
+START_BOUNDS_SLACK = 1e-6
 # If the timed path's corner blends cut into an obstacle, it is timed again with tighter
 # blends (path_tolerance divided by this), at most this many times.
 _BLEND_TIGHTENING = 10.0
@@ -156,7 +158,7 @@ class MotionPlanner:
 
     def __init__(
         self,
-        scene: PlanningScene,
+        scene: PlanningScene | GroupScene,
         kinematics: GroupKinematics,
         timing: TimeOptimalParameterization,
         planners: OmplPipelineConfig,
@@ -324,7 +326,16 @@ class MotionPlanner:
                 MoveItErrorCodes.START_STATE_INVALID,
                 f"start state has no finite value for {', '.join(bad)}",
             )
-        start = tuple(state[j] for j in self.joint_names)
+        # A joint resting on its limit reads a hair beyond it now and then (a simulated
+        # position controller settles within micrometres): within START_BOUNDS_SLACK of a bound
+        # the start is put on the bound instead of refused.
+        start = tuple(
+            min(max(state[j], b.lower), b.upper)
+            if b.lower - START_BOUNDS_SLACK <= state[j] <= b.upper + START_BOUNDS_SLACK
+            else state[j]
+            for j, b in zip(self.joint_names, self.scene.bounds, strict=True)
+        )
+        state.update(zip(self.joint_names, start, strict=True))
         outside = [
             f"{b.name} = {v:.6g} not in [{b.lower:.6g}, {b.upper:.6g}]"
             for b, v in zip(self.scene.bounds, start, strict=True)

@@ -93,7 +93,8 @@ class PlanningScene:
         self.group = group
         self.placement = placement
         self.group_joints = _group_joints(self.arm, self.semantic, group)
-        self.bounds = group_bounds(self.arm, self.group_joints, joint_limits or {})
+        self._joint_limits: Mapping[str, Any] = joint_limits or {}
+        self.bounds = group_bounds(self.arm, self.group_joints, self._joint_limits)
         self._links = {name for name in self.arm.links if name != self.arm.root}
         self._acm = default_acm(self.arm, self.semantic)
         self._arm_positions = {
@@ -383,14 +384,27 @@ class PlanningScene:
         positions = group_positions if group_positions is not None else self.group_positions()
         return self._live().pose_of(name, positions)
 
-    def validity_checker(self) -> StateValidityChecker:
+    def validity_checker(self, group_joints: Sequence[str] | None = None) -> StateValidityChecker:
         """Return a checker of its own over the scene as it is now (one per planning thread).
 
-        Later changes of the scene do not reach it: planning works on a copy, as in MoveIt.
+        Later changes of the scene do not reach it: planning works on a copy, as in MoveIt. Its
+        checks move the scene's group, or the planning arm's joints `group_joints`.
         """
-        checker = StateValidityChecker(self._collision_model())
+        model = self._collision_model()
+        if group_joints is not None and tuple(group_joints) != model.group_joints:
+            unknown = sorted(set(group_joints) - set(self._arm_positions))
+            if unknown:
+                raise PlanningSceneError(
+                    f"not joints of the planning arm: {', '.join(unknown)}; valid: "
+                    + ", ".join(self._arm_positions))
+            model = replace(model, group_joints=tuple(group_joints))
+        checker = StateValidityChecker(model)
         self._load_state(checker)
         return checker
+
+    def group_view(self, group: str) -> GroupScene:
+        """Return this scene as a planner of another group of the same arm sees it."""
+        return GroupScene(self, group)
 
     def collision_names(self) -> list[str]:
         """Return every name a contact or an ACM entry may use: links, robot/link, objects."""
@@ -427,6 +441,38 @@ class PlanningScene:
     def _invalidate(self) -> None:
         self._compiled = None
         self._checker = None
+
+
+class GroupScene:
+    """A planning scene seen by one more planning group of its arm (the gripper, say).
+
+    Everything but the group is the scene's own (state, other robots, objects, ACM), so one
+    scene serves every group of the arm; what a planner reads of it is here.
+    """
+
+    def __init__(self, scene: PlanningScene, group: str) -> None:
+        self.scene = scene
+        self.group = group
+        self.group_joints = _group_joints(scene.arm, scene.semantic, group)
+        self.bounds = group_bounds(scene.arm, self.group_joints, scene._joint_limits)
+
+    @property
+    def arm(self) -> UrdfModel:
+        """Return the planning arm's description."""
+        return self.scene.arm
+
+    @property
+    def frame(self) -> str:
+        """Return the scene's frame."""
+        return self.scene.frame
+
+    def positions(self) -> dict[str, float]:
+        """Return the planning arm's current joint positions by name."""
+        return self.scene.positions()
+
+    def validity_checker(self) -> StateValidityChecker:
+        """Return a checker over the scene as it is now whose checks move this group."""
+        return self.scene.validity_checker(self.group_joints)
 
 
 def _clamp(value: float, lower: float, upper: float) -> float:

@@ -308,9 +308,16 @@ class TimeOptimalParameterization:
             return TimingResult(TimingStatus.INVALID_PATH,
                                 message="the path is empty or holds a non-finite value")
         kept = [path[0]]
-        for point in path[1:]:
-            if np.max(np.abs(point - kept[-1])) >= self.settings.min_angle_change:
-                kept.append(point)
+        last_kept = 0
+        for index in range(1, len(path)):
+            if np.max(np.abs(path[index] - kept[-1])) >= self.settings.min_angle_change:
+                kept.append(path[index])
+                last_kept = index
+        if len(kept) > 1 and last_kept != len(path) - 1:
+            # The path ends where it was asked to, not at the last point far enough from the one
+            # before: the end takes the place of that point (a short move, a gripper's, would
+            # otherwise stop a millimetre short).
+            kept[-1] = path[-1]
         kept = _without_straight_through(kept)
         if len(kept) == 1:
             zero = (0.0,) * dof

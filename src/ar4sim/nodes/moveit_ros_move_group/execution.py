@@ -24,6 +24,12 @@ if TYPE_CHECKING:
     from ar4sim.graph import Node
 
 FJT = "control_msgs/action/FollowJointTrajectory"
+GRIPPER_COMMAND = "control_msgs/action/GripperCommand"
+# moveit_simple_controller_manager's controller types, and the action each one talks to.
+ACTION_OF_TYPE = {"FollowJointTrajectory": FJT, "GripperCommand": GRIPPER_COMMAND}
+# The effort a GripperCommand goal asks for where the trajectory carries none (the plugin's
+# `max_effort` default; a position-controlled gripper does not read it).
+GRIPPER_MAX_EFFORT = 0.0
 MONITOR_PERIOD_S = 0.01
 SERVER_WAIT_S = 1.0
 
@@ -90,7 +96,8 @@ class ArmExecutor:
         from ar4sim.graph.action import ActionClient
 
         if spec.name not in self._clients:
-            self._clients[spec.name] = ActionClient(self.node, FJT, spec.action_name)
+            self._clients[spec.name] = ActionClient(self.node, ACTION_OF_TYPE[spec.type],
+                                                    spec.action_name)
         return self._clients[spec.name]
 
     def execute(
@@ -114,12 +121,13 @@ class ArmExecutor:
     def _execute(self, trajectory: Trajectory, cancelled: Callable[[], bool],
                  watch: PathWatch | None, on_started: Callable[[], None] | None) -> tuple[int, str]:
         spec = choose_controller(
-            [c for c in self.controllers if c.type == "FollowJointTrajectory"],
+            [c for c in self.controllers if c.type in ACTION_OF_TYPE],
             trajectory.joint_names)
         if spec is None:
             return ErrorCode.CONTROL_FAILED, (
-                f"no FollowJointTrajectory controller covers {', '.join(trajectory.joint_names)}; "
-                f"controllers: {', '.join(c.name for c in self.controllers)}")
+                f"no controller of type {' or '.join(ACTION_OF_TYPE)} covers "
+                f"{', '.join(trajectory.joint_names)}; controllers: "
+                f"{', '.join(f'{c.name} ({c.type}: {list(c.joints)})' for c in self.controllers)}")
         # MoveIt sends each controller its joints sorted, the points reordered to match.
         order = sorted(range(len(trajectory.joint_names)), key=lambda i: trajectory.joint_names[i])
         names = [trajectory.joint_names[i] for i in order]
@@ -134,7 +142,8 @@ class ArmExecutor:
         client = self._client(spec)
         if not client.wait_for_server(SERVER_WAIT_S):
             return ErrorCode.CONTROL_FAILED, f"action client not connected: {client.action_name}"
-        goal = self._goal(names, rows, trajectory.times_s)
+        goal = (self._gripper_goal(spec, names, rows) if spec.type == "GripperCommand"
+                else self._goal(names, rows, trajectory.times_s))
         sent = client.send_goal_async(goal)
         if not sent.wait(SERVER_WAIT_S * 5) or sent.result() is None or not sent.result().accepted:
             return ErrorCode.CONTROL_FAILED, f"{client.action_name} rejected the trajectory"
@@ -157,6 +166,15 @@ class ArmExecutor:
             header=store.new("std_msgs/msg/Header", frame_id="world"),
             joint_names=list(names), points=points)
         return store.new(f"{FJT}_Goal", trajectory=trajectory)
+
+    def _gripper_goal(self, spec: ControllerSpec, names: Sequence[str],
+                      rows: Sequence[Sequence[float]]) -> Any:
+        """Return the GripperCommand goal MoveIt sends: the command joint's last position."""
+        store = self.store
+        position = rows[-1][list(names).index(spec.joints[0])]
+        return store.new(f"{GRIPPER_COMMAND}_Goal", command=store.new(
+            "control_msgs/msg/GripperCommand", position=float(position),
+            max_effort=GRIPPER_MAX_EFFORT))
 
     def _monitor(self, handle: Any, names: Sequence[str], rows: Sequence[Sequence[float]],
                  times_s: Sequence[float], cancelled: Callable[[], bool],

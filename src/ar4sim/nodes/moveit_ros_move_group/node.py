@@ -205,6 +205,23 @@ class MoveGroup:
         self.planner = MotionPlanner(self.scene, self.kinematics, timing, self.planners)
         self.cartesian = CartesianPlanner(self.planner, self.kinematics, timing)
         self.joints = tuple(self.scene.positions())
+        # Every other group the OMPL config plans (the gripper) gets a planner of its own over
+        # the same scene, as RViz's group choice needs.
+        self.group_planners: dict[str, MotionPlanner] = {GROUP: self.planner}
+        for group in sorted(set(self.planners.groups) & set(self.srdf.groups) - {GROUP}):
+            try:
+                view = self.scene.group_view(group)
+                settings = (IkSettings.from_parameters(params.kinematics, group,
+                                                       "robot_description_kinematics")
+                            if group in params.kinematics else IkSettings())
+                group_timing = TimeOptimalParameterization(
+                    motion_limits(self.urdf, view.group_joints, params.joint_limits,
+                                  "robot_description_planning.joint_limits"), TotgSettings())
+                self.group_planners[group] = MotionPlanner(
+                    view, GroupKinematics(self.urdf, self.srdf, group, settings), group_timing,
+                    self.planners)
+            except PlanningError as exc:
+                self.log.warning(f"group '{group}' cannot be planned: {exc}")
 
     def _execution_settings(self) -> Any:
         from ar4sim.planning.execution import ExecutionSettings
@@ -336,8 +353,9 @@ class MoveGroup:
         except ConversionError as exc:
             return PlanResult(ErrorCode.PLANNING_FAILED, str(exc), (), (), dict(start), 0.0,
                               str(request.planner_id))
+        planner = self.group_planners.get(plan_request.group, self.planner)
         with self.scene_lock:
-            result = self.planner.plan(plan_request)
+            result = planner.plan(plan_request)
         if result.error_code != ErrorCode.SUCCESS:
             self.log.error(f"planning failed ({result.error_code}): {result.message}")
         else:
@@ -659,7 +677,8 @@ class MoveGroup:
                 updated = self.planner.planners.with_planner_params(
                     config, group, dict(zip(keys, values, strict=True)),
                     replace=bool(request.replace))
-                self.planner.set_planners(updated)
+                for planner in self.group_planners.values():
+                    planner.set_planners(updated)
             except PlannerConfigError as exc:
                 # A value OMPL cannot take is refused here rather than failing later plans.
                 self.log.error(f"{exc}; the config is unchanged")
