@@ -86,13 +86,19 @@ class MoveGroupError(Exception):
 
 
 class SceneWatch(PathWatch):
-    """Execution monitoring against the other arms, on a frozen copy of the scene's checker."""
+    """Execution monitoring against the other arms, on a frozen copy of the scene's checker.
 
-    def __init__(self, move_group: MoveGroup) -> None:
+    It checks the joints the trajectory moves (the arm's, or the gripper's), as they come from
+    the executor: sorted by name. Joints the scene does not plan are left unchecked.
+    """
+
+    def __init__(self, move_group: MoveGroup, joint_names: Sequence[str]) -> None:
         self.move_group = move_group
+        arm_joints = set(move_group.scene.positions())
+        self.group_joints = tuple(j for j in joint_names if j in arm_joints)
         with move_group.scene_lock:
-            self.checker = move_group.scene.validity_checker()
-        self.group_joints = move_group.scene.group_joints
+            self.checker = move_group.scene.validity_checker(self.group_joints)
+        self._order = sorted(joint_names)
         self._seen = move_group.world.latest
         self._version = move_group.scene_interface.version
 
@@ -102,7 +108,7 @@ class SceneWatch(PathWatch):
         if version != self._version:
             # Objects came, went or moved: re-check against a fresh copy of the scene.
             with self.move_group.scene_lock:
-                self.checker = self.move_group.scene.validity_checker()
+                self.checker = self.move_group.scene.validity_checker(self.group_joints)
             self._version = version
             return True
         latest = self.move_group.world.latest
@@ -116,11 +122,12 @@ class SceneWatch(PathWatch):
         """Return whether `remaining` (joints sorted by name) is valid with the arms as they are."""
         from ar4sim.planning.execution import remaining_path_valid
 
+        if not self.group_joints:
+            return True
         for arm in self._seen:
             self.checker.set_joint_positions(
                 {f"{arm.robot_id}/{k}": v for k, v in arm.positions.items()})
-        order = sorted(self.group_joints)
-        index = [order.index(j) for j in self.group_joints]
+        index = [self._order.index(j) for j in self.group_joints]
         rows = [[row[i] for i in index] for row in remaining]
         return bool(remaining_path_valid(self.checker, rows, PATH_RESOLUTION_RAD))
 
@@ -464,7 +471,8 @@ class MoveGroup:
             self._fill_plan(result, plan)
             self._feedback(handle, "MONITOR")
             code, message = self.executor_arm.execute(
-                self._trajectory(plan), lambda: handle.is_cancel_requested, SceneWatch(self))
+                self._trajectory(plan), lambda: handle.is_cancel_requested,
+                SceneWatch(self, plan.joint_names))
             self.log.info(f"execution: {message}")
             if code != ErrorCode.MOTION_PLAN_INVALIDATED_BY_ENVIRONMENT_CHANGE:
                 return code
@@ -494,7 +502,7 @@ class MoveGroup:
                 handle.publish_feedback(
                     self.store.new(f"{EXECUTE_TRAJECTORY}_Feedback", state="MONITOR"))
                 code, message = self.executor_arm.execute(
-                    trajectory, lambda: handle.is_cancel_requested, SceneWatch(self))
+                    trajectory, lambda: handle.is_cancel_requested, SceneWatch(self, names))
         handle.publish_feedback(self.store.new(f"{EXECUTE_TRAJECTORY}_Feedback", state=message))
         self._finish(handle, result, code)
         return result
