@@ -254,10 +254,10 @@ def test_start_out_of_bounds_is_start_state_invalid(planner: MotionPlanner) -> N
     assert result.points == ()
     # A hair beyond the bound (a controller settling on it) starts on the bound instead.
     upper = planner.scene.bounds[1].upper
-    resting = planner.plan(request(joint_goal(HOME), start=(0.0, upper + 5e-7, 0, 0, 0, 0)))
+    resting = planner.plan(request(joint_goal(HOME), start=(0.0, upper + 5e-5, 0, 0, 0, 0)))
     assert resting.success, resting.message
     assert resting.points[0].positions[1] == upper
-    beyond = planner.plan(request(joint_goal(HOME), start=(0.0, upper + 1e-4, 0, 0, 0, 0)))
+    beyond = planner.plan(request(joint_goal(HOME), start=(0.0, upper + 1e-3, 0, 0, 0, 0)))
     assert beyond.error_code == MoveItErrorCodes.START_STATE_INVALID
     unknown = planner.plan(PlanRequest(GROUP, {"joint_9": 0.0}, (joint_goal(HOME),)))
     assert unknown.error_code == MoveItErrorCodes.START_STATE_INVALID

@@ -44,6 +44,8 @@ BUILTIN: tuple[Executable, ...] = (
     Executable("moveit_ros_move_group", "move_group",
                "ar4sim.nodes.moveit_ros_move_group.node:main",
                description="motion planning and execution of one arm, aware of the other arms"),
+    Executable("moveit_servo", "servo_node", "ar4sim.nodes.moveit_servo.node:main",
+               description="real-time jogging of one arm from twist, joint jog or pose commands"),
 )
 
 

@@ -291,6 +291,21 @@ class GroupKinematics:
         self._set(np.asarray(positions, dtype=float))
         return {name: self._frame(b) for name, b in self._bodies.items()}
 
+    def jacobian(self, positions: Sequence[float] | Matrix, link: str | None = None) -> Matrix:
+        """Return the 6×n Jacobian of `link`'s origin (default: the tip) at `positions`.
+
+        Rows are [linear (m per unit joint); angular (rad per unit joint)] in the model frame,
+        columns follow `joint_names`: MoveIt's getJacobian convention, with MuJoCo's Jacobians.
+        Raises KinematicsConfigError for an unknown link or a wrong number of values.
+        """
+        name = self.tip_link if link is None else link
+        problem = self._check(positions, name)
+        if problem:
+            raise KinematicsConfigError(problem)
+        self._set(np.asarray(positions, dtype=float))
+        mujoco.mj_jacBody(self._model, self._data, self._jacp, self._jacr, self._bodies[name])
+        return np.vstack((self._jacp[:, self._dofs], self._jacr[:, self._dofs]))
+
     def solve_ik(
         self,
         target: Matrix | Pose,

@@ -83,7 +83,7 @@ _FRACTION_REFINEMENT = 4.0
 # about 1.5 mm at the AR4's full reach.
 VALIDATION_RESOLUTION = 0.002
 # How far (rad or m) a start state may lie beyond a joint's bound and be put on it.
-START_BOUNDS_SLACK = 1e-6
+START_BOUNDS_SLACK = 1e-4
 # If the timed path's corner blends cut into an obstacle, it is timed again with tighter
 # blends (path_tolerance divided by this), at most this many times.
 _BLEND_TIGHTENING = 10.0
@@ -326,9 +326,10 @@ class MotionPlanner:
                 MoveItErrorCodes.START_STATE_INVALID,
                 f"start state has no finite value for {', '.join(bad)}",
             )
-        # A joint resting on its limit reads a hair beyond it now and then (a simulated
-        # position controller settles within micrometres): within START_BOUNDS_SLACK of a bound
-        # the start is put on the bound instead of refused.
+        # A joint driven onto its limit reads a hair beyond it now and then (MuJoCo's joint
+        # limits are soft: a jaw closing on its stop passes it by tens of micrometres while it
+        # settles): within START_BOUNDS_SLACK of a bound the start is put on the bound instead
+        # of refused.
         start = tuple(
             min(max(state[j], b.lower), b.upper)
             if b.lower - START_BOUNDS_SLACK <= state[j] <= b.upper + START_BOUNDS_SLACK

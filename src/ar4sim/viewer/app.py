@@ -3,7 +3,8 @@
 Four threads: the executor (graph callbacks), viser's server, the viewer's own loop, which
 finds robots, draws new descriptions and sends changed link poses `rate_hz` times a second, and
 the world loop, which draws the world's other models from its scene service `WORLD_RATE_HZ`
-times a second (the service call may block; the pose loop never waits for it).
+times a second (the service call may block; the pose loop never waits for it). While no page is
+open, both loops run twice a second.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ DISCOVER_PERIOD_S = 0.5
 CONTROLLERS_PERIOD_S = 1.0
 MODEL_AXES_LENGTH_M = 0.1
 WORLD_RATE_HZ = 5.0
+# The loops' period while no page is open (s).
+UNWATCHED_PERIOD_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -163,6 +166,7 @@ class Viewer:
                     self.feed.refresh_controllers()
                     for robot in self._robots.values():
                         robot.panel.refresh_controllers()
+                    self._find_move_groups()
                 self.tick()
                 last_error = ""
             except Exception as exc:  # noqa: BLE001 - the page must outlive one bad update
@@ -170,7 +174,9 @@ class Viewer:
                 if text != last_error:  # said once, not 60 times a second
                     self.logger.error(text)
                     last_error = text
-            next_tick += period
+            # Nobody watching: a slow pace keeps the page's state current for the next visitor
+            # without spending a launch's interpreter time 60 times a second on it.
+            next_tick += period if self.server.get_clients() else max(period, UNWATCHED_PERIOD_S)
             self._stop.wait(max(0.0, next_tick - time.monotonic()))
             if time.monotonic() - next_tick > 1.0:
                 next_tick = time.monotonic()  # fell far behind: do not try to catch up
@@ -196,6 +202,8 @@ class Viewer:
                 sent += robot.drawing.set_link_poses(links)
                 T_root_ee = links.get(robot.visuals.end_effector)
                 robot.panel.tick(None if T_root_ee is None else T_world_root @ T_root_ee)
+                if robot.panel.planning is not None:
+                    robot.panel.planning.tick(T_world_root)
                 if self.demo is not None:
                     self.demo.tick(index, robot.panel.commands, feed.controllers)
             sent += self._place_models(poses)
@@ -210,7 +218,8 @@ class Viewer:
         remote: RemoteWorld | None = None
         drawn_for: tuple[int, tuple[str, ...]] = (0, ())
         last_error = ""
-        while not self._stop.wait(1.0 / WORLD_RATE_HZ):
+        while not self._stop.wait(1.0 / WORLD_RATE_HZ if self.server.get_clients()
+                                  else UNWATCHED_PERIOD_S):
             names = world_names(self.node.context)
             if not names:
                 continue
@@ -239,8 +248,9 @@ class Viewer:
             self.logger.error(str(exc))
             return old
         if old is not None:
-            old.drawing.remove()
+            # The panel first: its ghosts and objects live under the drawing's frame.
             old.panel.remove()
+            old.drawing.remove()
         drawing = RobotDrawing(self.server.scene, feed.label, visuals,
                                bool(self.axes_box.value))
         panel = ArmPanel(self.server, self.node, feed, visuals,
@@ -249,6 +259,16 @@ class Viewer:
         self._robots[feed.namespace] = robot
         self.logger.info(f"drawing robot '{visuals.name}' of {feed.namespace or '/'}")
         return robot
+
+    def _find_move_groups(self) -> None:
+        """Give each arm whose `<ns>/move_action` is served a planning panel."""
+        from ar4sim.viewer.planning_client import has_move_group
+
+        for robot in list(self._robots.values()):
+            if robot.panel.planning is None and has_move_group(self.node, robot.feed.namespace):
+                with self.server.atomic():
+                    robot.panel.attach_planning(self.node, robot.drawing.path)
+                self.logger.info(f"planning panel for the move_group of {robot.feed.namespace}")
 
     def _place_models(self, poses: dict[str, Matrix]) -> int:
         """Mark each world model that holds no drawn robot with labelled axes at its pose."""

@@ -30,6 +30,7 @@ from ar4sim.viewer.tf_buffer import Matrix
 
 if TYPE_CHECKING:
     from ar4sim.graph import Node
+    from ar4sim.viewer.planning_panel import PlanningPanel
 
 SEND_PERIOD_S = 0.1
 GOAL_TOPIC = "viewer/end_effector_goal"
@@ -62,6 +63,7 @@ class ArmPanel:
         self.sent_goals = 0
         self.goal_pose: Matrix | None = None
         self._placing = False
+        self.planning: PlanningPanel | None = None
         gui = server.gui
         self.folder = gui.add_folder(f"arm {robot.label}")
         with self.folder:
@@ -77,6 +79,9 @@ class ArmPanel:
             self.open_button = gui.add_button("open gripper")
             self.close_button = gui.add_button("close gripper")
             self.status_md = gui.add_markdown("")
+            self.planning_md = gui.add_markdown(
+                f"*planning: no move_group is running for {robot.namespace or '/'} (no "
+                f"{in_namespace(robot.namespace, 'move_action')})*")
         self.open_button.on_click(lambda _event: self._gripper(open_jaws=True))
         self.close_button.on_click(lambda _event: self._gripper(open_jaws=False))
         self.goal_publisher = node.create_publisher(
@@ -138,6 +143,8 @@ class ArmPanel:
         T[:3, :3] = quat_to_matrix(np.asarray(self.goal_marker.wxyz, dtype=float))
         T[:3, 3] = self.goal_marker.position
         self.goal_pose = T
+        if self.planning is not None:
+            self.planning.set_marker_goal(T)
         store = self.commands.store
         w, x, y, z = (float(v) for v in self.goal_marker.wxyz)
         px, py, pz = (float(v) for v in self.goal_marker.position)
@@ -150,6 +157,29 @@ class ArmPanel:
                 orientation=store.new("geometry_msgs/msg/Quaternion", x=x, y=y, z=z, w=w),
             ),
         ))
+
+    def move_goal_marker(self, T_world_goal: Matrix) -> None:
+        """Put the goal marker at `T_world_goal`, as a drag on the page does (tests, tools)."""
+        wxyz, position = pose_of(np.asarray(T_world_goal, dtype=float))
+        self._placing = True
+        try:
+            self.goal_marker.wxyz, self.goal_marker.position = wxyz, position
+            self.goal_marker.visible = True
+        finally:
+            self._placing = False
+        self._on_goal_moved(None)
+
+    def attach_planning(self, node: Node, robot_path: str) -> PlanningPanel:
+        """Add the "Planning" folder for the arm's move_group (found on the graph)."""
+        from ar4sim.description.kinematics import KinematicTree
+        from ar4sim.description.urdf import parse_urdf
+        from ar4sim.viewer.planning_panel import PlanningPanel
+
+        tree = KinematicTree(parse_urdf(self.robot.description,
+                                        f"{self.robot.namespace}/robot_description"))
+        self.planning = PlanningPanel(self, node, tree, robot_path)
+        self.planning_md.visible = False
+        return self.planning
 
     # -- the viewer's loop ------------------------------------------------------------------------
     def tick(self, T_world_ee: Matrix | None) -> None:
@@ -210,6 +240,8 @@ class ArmPanel:
 
     def remove(self) -> None:
         """Take the panel and the marker off the page."""
+        if self.planning is not None:
+            self.planning.remove()
         self.folder.remove()
         self.goal_marker.remove()
 
