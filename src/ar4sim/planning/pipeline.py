@@ -80,8 +80,10 @@ _GOAL_SAMPLING_SHARE = 0.5
 _REPLAN_ROUNDS = 3
 _FRACTION_REFINEMENT = 4.0
 # The timed path is checked with no joint moving more than this (rad) between checked states:
-# about 1.5 mm at the AR4's full reach.
-VALIDATION_RESOLUTION = 0.002
+# under 4 mm at the AR4's full reach (0.75 m). OMPL checks its motions about 20 times more
+# coarsely (1 % of the joint space's extent), MoveIt the samples alone. These checks are most
+# of a plan's time; bench/planning.py's executions watch for contacts that this would miss.
+VALIDATION_RESOLUTION = 0.005
 # How far (rad or m) a start state may lie beyond a joint's bound and be put on it.
 START_BOUNDS_SLACK = 1e-4
 # If the timed path's corner blends cut into an obstacle, it is timed again with tighter
