@@ -315,8 +315,10 @@ class PlanningPanel:
         except ViewerError as exc:
             self._say(f"{what}: {exc}")
             return
-        self._say(f"{what}: planning to {goal.source}…")
+        # The run is registered before the status says so: whoever sees the status sees it
+        # running.
         run = self._run = GoalRun(self.link.move_action)
+        self._say(f"{what}: planning to {goal.source}…")
         self.link.send(self.link.move, message, run,
                        lambda result, error: self._on_moved(run, what, result, error))
 
@@ -326,18 +328,21 @@ class PlanningPanel:
                 self._run = None
 
     def _on_moved(self, run: GoalRun, what: str, result: Any, error: str) -> None:
-        self._finished(run)
-        if result is None:
-            self._say(f"{what}: {error}")
-            return
-        code = int(result.error_code.val)
-        trajectory = result.planned_trajectory
-        if code == SUCCESS and what != "plan":
-            self._clear_preview()  # executed: the arm itself now shows where the plan ends
-        elif code == SUCCESS or len(trajectory.joint_trajectory.points):
-            self._set_preview(trajectory, keep_plan=code == SUCCESS)
-        self._say(plan_summary(self.store, code, float(result.planning_time),
-                               trajectory.joint_trajectory, what))
+        # The answer is shown before the panel is free: whoever sees it free sees the answer.
+        try:
+            if result is None:
+                self._say(f"{what}: {error}")
+                return
+            code = int(result.error_code.val)
+            trajectory = result.planned_trajectory
+            if code == SUCCESS and what != "plan":
+                self._clear_preview()  # executed: the arm itself now shows where the plan ends
+            elif code == SUCCESS or len(trajectory.joint_trajectory.points):
+                self._set_preview(trajectory, keep_plan=code == SUCCESS)
+            self._say(plan_summary(self.store, code, float(result.planning_time),
+                                   trajectory.joint_trajectory, what))
+        finally:
+            self._finished(run)
 
     def execute(self) -> None:
         """Run the last plan through `<ns>/execute_trajectory`."""
@@ -351,20 +356,22 @@ class PlanningPanel:
         except ViewerError as exc:
             self._say(f"execute: {exc}")
             return
-        self._say("execute: running the plan…")
         run = self._run = GoalRun(self.link.execute_action)
+        self._say("execute: running the plan…")
         self.link.send(self.link.execute, message, run,
                        lambda result, error: self._on_executed(run, result, error))
 
     def _on_executed(self, run: GoalRun, result: Any, error: str) -> None:
-        self._finished(run)
-        if result is None:
-            self._say(f"execute: {error}")
-            return
-        code = int(result.error_code.val)
-        if code == SUCCESS:
-            self._clear_preview()
-        self._say(f"execute: {error_name(self.store, code)} ({code})")
+        try:
+            if result is None:
+                self._say(f"execute: {error}")
+                return
+            code = int(result.error_code.val)
+            if code == SUCCESS:
+                self._clear_preview()
+            self._say(f"execute: {error_name(self.store, code)} ({code})")
+        finally:
+            self._finished(run)
 
     def stop(self) -> None:
         """Cancel the goal running on move_action or execute_trajectory."""
