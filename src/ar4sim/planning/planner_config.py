@@ -19,6 +19,7 @@ from typing import Any
 
 import yaml
 
+from ar4sim.parameter_tree import ParameterTreeError, unflatten
 from ar4sim.planning.errors import PlanningError
 
 ParameterValue = bool | int | float | str
@@ -608,23 +609,10 @@ def from_parameters(
 
     Names outside `namespace.` are skipped; list values stay lists.
     """
-    prefix = f"{namespace}."
-    nested: dict[str, Any] = {}
-    for name, value in parameters.items():
-        if not name.startswith(prefix):
-            continue
-        parts = name[len(prefix) :].split(".")
-        node = nested
-        for part in parts[:-1]:
-            child = node.setdefault(part, {})
-            if not isinstance(child, dict):
-                raise PlannerConfigError(
-                    f"{source}: parameter {name!r} nests under {part!r}, which has a value"
-                )
-            node = child
-        if isinstance(node.get(parts[-1]), dict):
-            raise PlannerConfigError(f"{source}: parameter {name!r} also has sub-parameters")
-        node[parts[-1]] = list(value) if isinstance(value, tuple) else value
+    try:
+        nested = unflatten(parameters, namespace)
+    except ParameterTreeError as exc:
+        raise PlannerConfigError(f"{source}: {exc}") from exc
     return parse_ompl_config(nested, source=source)
 
 

@@ -12,6 +12,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from ar4sim import parameter_tree
 from ar4sim.planning.errors import PlanningError
 
 ROBOT_DESCRIPTION = "robot_description"
@@ -77,22 +78,10 @@ class MoveGroupParameters:
 
 def unflatten(flat: Mapping[str, Any], prefix: str) -> dict[str, Any]:
     """Return the nested mapping of every parameter under `prefix.` (the prefix dropped)."""
-    head = f"{prefix}."
-    nested: dict[str, Any] = {}
-    for name in sorted(flat):
-        if not name.startswith(head):
-            continue
-        parts = name[len(head):].split(".")
-        node = nested
-        for part in parts[:-1]:
-            child = node.setdefault(part, {})
-            if not isinstance(child, dict):
-                raise MoveGroupConfigError(
-                    f"parameter {name!r} nests under {part!r}, which already has a value")
-            node = child
-        value = flat[name]
-        node[parts[-1]] = list(value) if isinstance(value, tuple) else value
-    return nested
+    try:
+        return parameter_tree.unflatten(flat, prefix)
+    except parameter_tree.ParameterTreeError as exc:
+        raise MoveGroupConfigError(str(exc)) from exc
 
 
 def _text(flat: Mapping[str, Any], name: str) -> str:

@@ -70,13 +70,13 @@ class ServoNodeError(Exception):
 
 def joint_limits(flat: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """Return joint → {has_velocity_limits, max_velocity, …} from flattened parameters."""
-    head = f"{JOINT_LIMITS}."
-    table: dict[str, dict[str, Any]] = {}
-    for name, value in flat.items():
-        if name.startswith(head) and name.count(".") == head.count(".") + 1:
-            joint, key = name[len(head):].split(".")
-            table.setdefault(joint, {})[key] = value
-    return table
+    from ar4sim.parameter_tree import ParameterTreeError, unflatten
+
+    try:
+        tree = unflatten(flat, JOINT_LIMITS)
+    except ParameterTreeError as exc:
+        raise ServoConfigError(str(exc)) from exc
+    return {joint: keys for joint, keys in tree.items() if isinstance(keys, dict)}
 
 
 def descriptions(flat: Mapping[str, Any]) -> tuple[UrdfModel, SemanticModel]:
