@@ -326,6 +326,14 @@ class MoveGroup:
         if not self.scene_lock.acquire(blocking=False):
             return False  # planning holds the scene: the next poll, 10 ms later, offers it again
         try:
+            self._take_arms(view)
+            self._take_world_models(view)
+        finally:
+            self.scene_lock.release()
+        return True
+
+    def _take_arms(self, view: WorldView) -> None:
+        try:
             for arm in view.arms:
                 if self._placements.get(arm.robot_id) != arm.placement:
                     self.scene.add_robot(arm.robot_id, self.urdf, arm.placement, arm.positions)
@@ -336,15 +344,14 @@ class MoveGroup:
                     self.scene.set_robot_positions(arm.robot_id, arm.positions)
         except PlanningError as exc:
             self.log.warning(f"other arm not taken into the scene: {exc}")
+
+    def _take_world_models(self, view: WorldView) -> None:
         try:
             if view.models != tuple(self.scene.world_models().values()):
                 self.scene.set_world_models(view.models)
                 self.scene_interface.world_models_changed()
         except PlanningError as exc:
             self.log.warning(f"the world's models not taken into the scene: {exc}")
-        finally:
-            self.scene_lock.release()
-        return True
 
     def _on_execution_event(self, msg: Any) -> None:
         if str(msg.data) == "stop":
