@@ -387,8 +387,7 @@ class TimeOptimalParameterization:
             q, qd, qdd = timing.evaluate(times / stretch)
             qd, qdd = qd / stretch, qdd / stretch**2
             qd[0] = qd[-1] = 0.0  # rest to rest, exactly
-            excess = max(float(np.max(np.abs(qd) / vmax)),
-                         math.sqrt(float(np.max(np.abs(qdd) / amax))))
+            excess = _stretch_needed(qd, qdd, vmax, amax)
             if excess <= 1.0 + _LIMIT_SLACK:
                 break
             stretch *= excess * (1.0 + 1e-4)
@@ -397,6 +396,15 @@ class TimeOptimalParameterization:
                        tuple(map(float, qdd[i])), float(times[i]))
             for i in range(len(times))
         )
+
+
+def _stretch_needed(qd: Array, qdd: Array, vmax: Array, amax: Array) -> float:
+    """Return by how much time must stretch for `qd` and `qdd` to keep within the limits.
+
+    Stretching by k divides velocities by k and accelerations by k², so velocity counts
+    linearly and acceleration by its square root; 1 or less means within.
+    """
+    return max(float(np.max(np.abs(qd) / vmax)), math.sqrt(float(np.max(np.abs(qdd) / amax))))
 
 
 class _PathTiming:
@@ -435,16 +443,15 @@ class _PathTiming:
     def largest_excess(self, vmax: Array, amax: Array) -> float:
         """Return the stretch of time that brings the whole timing within the limits.
 
-        Velocity counts linearly, acceleration by its square root. Within a grid interval ṡ²
-        is linear in s, so the check points are spread in s rather than in time.
+        Within a grid interval ṡ² is linear in s, so the check points are spread in s rather
+        than in time.
         """
         fractions = np.linspace(0.0, 1.0, self._CHECKS_PER_INTERVAL)[:, None]
         s = (self._s[:-1] + fractions * np.diff(self._s)).ravel()
         x = (self._x[:-1] + fractions * np.diff(self._x)).ravel()
         u = np.broadcast_to(self._u, (len(fractions), len(self._u))).ravel()
         _, qd, qdd = self._derivatives(s, x, u, np.sqrt(np.maximum(x, 0.0)))
-        return max(float(np.max(np.abs(qd) / vmax)),
-                   math.sqrt(float(np.max(np.abs(qdd) / amax))))
+        return _stretch_needed(qd, qdd, vmax, amax)
 
     def _derivatives(self, s: Array, x: Array, u: Array, v: Array) -> tuple[Array, Array, Array]:
         """Return q, q̇ = p′ṡ and q̈ = p″ṡ² + p′s̈ at path positions s."""
