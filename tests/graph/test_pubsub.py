@@ -225,3 +225,48 @@ def test_a_name_freed_by_destroy_can_be_taken_again_without_warning(
         for _ in range(3):
             Node(ctx, "reborn").destroy_node()
     assert ctx.duplicate_node_names == 0 and "already in the graph" not in caplog.text
+
+
+class Text:
+    """A message class of std_msgs/msg/String that is not the store's (as rclpy's layer has)."""
+
+    def __init__(self, data: str) -> None:
+        self.data = data
+
+
+def test_publish_form_copies_for_subscriptions_of_the_form_and_converts_once_for_the_rest(
+    ctx: Context,
+) -> None:
+    node = Node(ctx, "former")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    conversions: list[str] = []
+
+    def to_store(msg: Text):
+        conversions.append(msg.data)
+        return ctx.store.new("std_msgs/msg/String", data=msg.data)
+
+    def copy(msg: Text) -> Text:
+        return Text(msg.data)
+
+    latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub = node.create_publisher("std_msgs/msg/String", "/form", latched)
+    alone = Text("nobody else")
+    assert pub.publish_form(alone, Text, to_store, copy)
+    assert conversions == ["nobody else"]  # kept for late subscribers, so converted once
+    conversions.clear()
+    formed: list[object] = []
+    stored: list[object] = []
+    node.create_subscription("std_msgs/msg/String", "/form", formed.append, latched, form=Text)
+    node.create_subscription("std_msgs/msg/String", "/form", stored.append, latched)
+    assert spin_until(executor, lambda: len(formed) == len(stored) == 1)
+    # A late subscription of the form gets what was kept: the store's message.
+    assert [type(m).__name__ for m in formed] == ["std_msgs__msg__String"]
+    sent = Text("hello")
+    assert pub.publish_form(sent, Text, to_store, copy)
+    assert spin_until(executor, lambda: len(formed) == len(stored) == 2)
+    assert isinstance(formed[1], Text) and formed[1] is not sent and formed[1].data == "hello"
+    assert stored[1].data == "hello" and stored[1].__msgtype__ == "std_msgs/msg/String"
+    assert conversions == ["hello"]  # one store message for the cache and the store subscriber
+    pub.destroy()
+    assert pub.publish_form(sent, Text, to_store, copy) is False

@@ -87,6 +87,36 @@ def test_publish_subscribe_converts_and_checks_the_type(context, executor) -> No
     assert [(i.node_name, i.topic_type) for i in infos] == [("talker", "std_msgs/msg/String")]
 
 
+def test_a_subscription_of_this_process_gets_its_own_copy(context, executor) -> None:
+    # Published messages are values, as in rclpy: a publisher that reuses and changes its
+    # message after publish does not change what subscriptions already got, nor do they share.
+    JointState = interface_class("sensor_msgs/msg/JointState")
+    node = Node("copies", context=context)
+    executor.add_node(node)
+    first: list = []
+    second: list = []
+    node.create_subscription(JointState, "states", first.append, 10)
+    node.create_subscription(JointState, "states", second.append, 10)
+    # A subscription of the graph itself in this process gets the store's message.
+    store_side: list = []
+    node._graph_node().create_subscription(
+        "sensor_msgs/msg/JointState", "states", store_side.append, 10)
+    publisher = node.create_publisher(JointState, "states", 10)
+    msg = JointState(name=["joint_1"], position=[0.5])
+    publisher.publish(msg)
+    msg.position[0] = 9.0
+    msg.name.append("joint_2")
+    publisher.publish(msg)
+    assert spin_until(executor, lambda: len(first) == len(second) == len(store_side) == 2)
+    assert [list(m.position) for m in first] == [[0.5], [9.0]]
+    assert [m.name for m in second] == [["joint_1"], ["joint_1", "joint_2"]]
+    assert all(type(m) is JointState for m in first + second)
+    assert first[0] is not second[0] and first[0].position is not second[0].position
+    assert first[0].header is not second[0].header
+    assert [s.position.tolist() for s in store_side] == [[0.5], [9.0]]
+    assert store_side[0].__msgtype__ == "sensor_msgs/msg/JointState"
+
+
 def test_service_client_sync_async_and_coroutine_callbacks(context, executor) -> None:
     server, caller = Node("server", context=context), Node("caller", context=context)
     executor.add_node(server)

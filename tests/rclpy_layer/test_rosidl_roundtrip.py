@@ -8,8 +8,8 @@ from typing import Any
 import pytest
 
 from ar4sim.msgs.store import default_store
+from ar4sim.rclpy.rosidl import copy_function, from_store, interface_class, to_store
 from ar4sim.rclpy.rosidl import definition as d
-from ar4sim.rclpy.rosidl import from_store, interface_class, to_store
 
 STORE = default_store()
 MESSAGES = [n for n in STORE.names(derived=True) if STORE.kind(n) == "msg"]
@@ -72,6 +72,36 @@ def test_every_message_type_round_trips_default_and_filled() -> None:
             back = _round_trip(cls, name, msg)
             assert back == msg, name
             assert repr(back) == repr(msg), name
+
+
+def _shared(a: Any, b: Any, path: str) -> list[str]:
+    """Return where ``a`` and ``b`` share a mutable object (a message or a collection)."""
+    if isinstance(a, str | bytes | int | float | bool) or a is None:
+        return []
+    if a is b:
+        return [path]
+    if hasattr(a, "get_fields_and_field_types"):
+        return [p for f in a.get_fields_and_field_types()
+                for p in _shared(getattr(a, f), getattr(b, f), f"{path}.{f}")]
+    if isinstance(a, list):
+        return [p for i, (x, y) in enumerate(zip(a, b, strict=True))
+                for p in _shared(x, y, f"{path}[{i}]")]
+    return []  # array.array and numpy arrays hold numbers only: not being `b` is enough
+
+
+def test_every_message_type_copies_equal_and_sharing_nothing_mutable() -> None:
+    # What a publisher hands to each subscription of its own process instead of a store message.
+    for name in MESSAGES:
+        cls = interface_class(name)
+        msg = filled(cls)
+        copied = copy_function(cls)(msg)
+        assert type(copied) is cls and copied == msg and repr(copied) == repr(msg), name
+        assert _shared(copied, msg, name) == [], name
+
+
+def test_copy_function_rejects_what_is_not_a_message_class() -> None:
+    with pytest.raises(TypeError, match="expects a rosidl-style message class, got"):
+        copy_function(str)
 
 
 def test_a_filled_message_differs_from_the_default() -> None:

@@ -238,8 +238,13 @@ class Node:
         qos_profile: QoSProfile | int = 10,
         *,
         callback_group: CallbackGroup | None = None,
+        form: type | None = None,
     ) -> Subscription:
-        """Call `callback(msg)` (in the executor) for each message of `msg_type` on `topic`."""
+        """Call `callback(msg)` (in the executor) for each message of `msg_type` on `topic`.
+
+        `form`: a class of the type other than the store's that `callback` takes as well
+        (see `Publisher.publish_form`).
+        """
         self._check_alive()
         subscription = Subscription(
             self,
@@ -248,6 +253,7 @@ class Node:
             callback,
             as_profile(qos_profile),
             callback_group or self.default_callback_group,
+            form=form,
         )
         self._track(subscription)
         return subscription

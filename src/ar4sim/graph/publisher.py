@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import collections
 import itertools
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph import attachment
@@ -117,10 +118,41 @@ class Publisher:
             self._warn_once(f"publisher of {self.topic_name} was destroyed; message dropped")
             return False
         self.publish_count += 1
-        if self._cache is not None:
-            self._cache.append(msg)
         for subscription in self._local.subscriptions:
             subscription._deliver_local(msg, self.msg_type)
+        return self._send_out(msg)
+
+    def publish_form(
+        self, msg: Any, form: type, to_store: Callable[[Any], Any], copy: Callable[[Any], Any]
+    ) -> bool:
+        """Send `msg`, a message of class `form` rather than a store message; as `publish`.
+
+        `form` is another layer's class of this type (the rclpy layer's rosidl class). Each
+        subscription of this process that takes `form` gets `copy(msg)` of its own, so that
+        nothing is converted twice on the way; the rest (other subscriptions of this process,
+        other processes, the transient-local cache) get the store message `to_store(msg)`,
+        made once and only if one of them is there.
+        """
+        if self._destroyed:
+            self._warn_once(f"publisher of {self.topic_name} was destroyed; message dropped")
+            return False
+        self.publish_count += 1
+        converted = None
+        for subscription in self._local.subscriptions:
+            if subscription.form is form:
+                subscription._deliver_form(copy(msg))
+                continue
+            if converted is None:
+                converted = to_store(msg)
+            subscription._deliver_local(converted, self.msg_type)
+        if self._cache is None and not self._remote_matched:
+            return True
+        return self._send_out(to_store(msg) if converted is None else converted)
+
+    def _send_out(self, msg: Any) -> bool:
+        """Keep `msg` for late transient-local subscribers and send it to other processes."""
+        if self._cache is not None:
+            self._cache.append(msg)
         if self._remote_matched:
             payload = self._store.serialize(msg, self.msg_type)
             try:

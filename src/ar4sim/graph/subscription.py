@@ -39,6 +39,7 @@ class Subscription:
         callback_group: CallbackGroup,
         *,
         direct: bool = False,
+        form: type | None = None,
     ) -> None:
         import zenoh
 
@@ -52,6 +53,9 @@ class Subscription:
         self.callback_group = callback_group
         self.qos = qos.resolved()
         self._direct = direct
+        # Another layer's message class the callback takes too (the rclpy layer's rosidl
+        # class): a publisher of this process sending that class hands over a copy of its own.
+        self.form = form
         self._store = store
         self._dds_type = store.dds_type_name(msg_type)
         self._hash = store.type_hash(msg_type)
@@ -109,6 +113,10 @@ class Subscription:
             return
         self._queue.append(msg)
         self.node._notify(self)
+
+    def _deliver_form(self, msg: Any) -> None:
+        """Take `msg`, a message of `form` made for this subscription alone."""
+        self._enqueue(msg)
 
     def _deliver_local(self, msg: Any, msg_type: str) -> None:
         if msg_type != self.msg_type:

@@ -9,12 +9,12 @@ callbacks raised from `spin_once` instead of logged, coroutine callbacks run as 
 from __future__ import annotations
 
 import collections
-import inspect
 import os
 import threading
 import time
 import warnings
 from collections.abc import Callable
+from types import CoroutineType
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph.callback_groups import CallbackGroup
@@ -131,7 +131,7 @@ class Executor(GraphExecutor):
                 on_error(exc)
             self._errors.append(exc)
             return
-        if not inspect.iscoroutine(result):
+        if not isinstance(result, CoroutineType):
             if on_done is not None:
                 on_done(result)
             return
@@ -165,11 +165,15 @@ class Executor(GraphExecutor):
 
     def spin_once(self, timeout_sec: float | None = None) -> None:
         """Wait up to `timeout_sec` (None or negative: forever; 0: not at all), run one callback."""
-        self._check_context()
-        super().spin_once(_timeout_s(timeout_sec))
-        if not self.is_shutdown:
-            self._check_context()
-        self._raise_error()
+        # In line rather than through _check_context and _timeout_s: a spin_once per message.
+        context = self._context
+        if not context.ok():
+            raise ExternalShutdownException()
+        super().spin_once(None if timeout_sec is None or timeout_sec < 0 else float(timeout_sec))
+        if not context.ok() and not self.is_shutdown:
+            raise ExternalShutdownException()
+        if self._errors:
+            raise self._errors.popleft()
 
     def spin_once_until_future_complete(
         self, future: GraphFuture[Any], timeout_sec: float | None = None

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph.publisher import Publisher as GraphPublisher
 from ar4sim.rclpy.exceptions import InvalidHandle
-from ar4sim.rclpy.impl.convert import to_store_function
+from ar4sim.rclpy.impl.convert import copy_function, to_store_function
 
 if TYPE_CHECKING:
     from ar4sim.rclpy.qos import QoSProfile
@@ -26,8 +26,9 @@ class Publisher:
         self.callback_group = callback_group
         self.event_handlers = list(event_handlers or [])
         self._destroyed = False
-        # Looked up once: every publish converts.
+        # Looked up once: every publish converts or copies.
         self._to_store = to_store_function(msg_type, publisher.node.context.store)
+        self._copy = copy_function(msg_type)
 
     def _check(self) -> GraphPublisher:
         if self._destroyed:
@@ -38,7 +39,9 @@ class Publisher:
         """Send `msg` (an instance of `msg_type`, or its serialized bytes)."""
         publisher = self._check()
         if type(msg) is self.msg_type:
-            publisher.publish(self._to_store(msg))
+            # Subscriptions of this layer in this process get a copy, not a store message
+            # converted there and back; what else listens gets the store message.
+            publisher.publish_form(msg, self.msg_type, self._to_store, self._copy)
             return
         if isinstance(msg, (bytes, bytearray, memoryview)):
             store = publisher.node.context.store

@@ -33,17 +33,19 @@ class Subscription:
         self.event_handlers = list(event_handlers or [])
         self._destroyed = False
         self._graph_node = graph_node
-        # Looked up once: every message converts.
+        # Looked up once: every message from the store converts.
         self._from_store = from_store_function(msg_type)
         self._subscription: GraphSubscription = graph_node.create_subscription(
             _type_name(msg_type), topic, self._on_message, qos_profile._to_graph(),
-            callback_group=callback_group,
+            callback_group=callback_group, form=None if raw else msg_type,
         )  # fmt: skip
 
     def _on_message(self, msg: Any) -> None:
         if self.raw:
             store = self._graph_node.context.store
             arg: Any = store.serialize(msg, self._subscription.msg_type)
+        elif msg.__class__ is self.msg_type:
+            arg = msg  # a copy a publisher of this layer and process made for this subscription
         else:
             arg = self._from_store(msg)
         run_user_callback(self._graph_node, self.__callback, (arg,), self.callback_group)

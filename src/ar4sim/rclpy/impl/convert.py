@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from ar4sim.rclpy.rosidl import (
+    copy_function,
     from_store,
     from_store_function,
     to_store,
@@ -20,6 +21,7 @@ from ar4sim.rclpy.rosidl import interface_class as _interface_class
 
 __all__ = [
     "check_instance",
+    "copy_function",
     "from_store",
     "from_store_function",
     "interface_class",

@@ -18,6 +18,7 @@ from .registry import registry_of
 
 __all__ = [
     "InterfaceFinder",
+    "copy_function",
     "from_store",
     "from_store_function",
     "install_interface_finder",
@@ -103,6 +104,21 @@ def from_store_function(cls: type) -> Callable[[Any], Any]:
         return convert(obj)
 
     return converted
+
+
+def copy_function(cls: type) -> Callable[[Any], Any]:
+    """Return the function copying messages of rosidl-style class ``cls``, for a caller to keep.
+
+    The copy shares nothing mutable with the original, as a message that crossed the wire
+    would not. Its values are taken as the original's setters left them, without checks again.
+    """
+    registry = getattr(cls, "__interface_registry__", None)
+    if registry is None or getattr(cls, "_fields_and_field_types", None) is None:
+        raise TypeError(
+            f"copy_function() expects a rosidl-style message class, got {_describe(cls)}"
+        )
+    convert: Callable[[Any], Any] = registry.copy_converter(cls)
+    return convert
 
 
 def _describe(obj: Any) -> str:

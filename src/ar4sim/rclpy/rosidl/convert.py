@@ -202,6 +202,47 @@ def to_store_converter(
     return _compile(source, f"to store {store_class.__name__}", namespace)
 
 
+def _copy_expression(field: Field, index: int) -> str:
+    """Return the expression of a copy of the rosidl value ``v`` that shares nothing mutable."""
+    slot_type = field.slot_type
+    numeric = field.numeric
+    if isinstance(slot_type, d.AbstractNestedType):
+        # A setter stores numeric sequences as array.array and arrays as numpy arrays; only a
+        # slot written around the setters holds anything else, and that goes the long way.
+        if numeric is not None and isinstance(slot_type, d.Array):
+            return f"v.copy() if v.__class__ is _ndarray else _numpy_array(v, dtype=_DT{index})"
+        if numeric is not None:
+            return f"v[:] if v.__class__ is _array else _array({numeric[0]!r}, v)"
+        if field.message:
+            return f"[_C{index}(x) for x in v]"
+        return "list(v)"
+    if field.message:
+        return f"_C{index}(v)"
+    return "v"
+
+
+def copy_converter(
+    cls: type, fields: Sequence[Field], nested: Mapping[int, Converter]
+) -> Converter:
+    """Return the function making a copy of a ``cls`` message, sharing nothing mutable with it.
+
+    A publisher hands one to each subscription of its own process that takes ``cls``, in
+    place of a store message converted there and back.
+    """
+    lines = ["def convert(m):", "    c = _new(_CLASS)", "    c._check_fields = m._check_fields"]
+    for index, field in enumerate(fields):
+        lines.append(f"    v = m._{field.name}")
+        lines.append(f"    c._{field.name} = {_copy_expression(field, index)}")
+    lines.append("    return c")
+    namespace = {
+        **_RUNTIME,
+        **_dtypes(fields),
+        "_CLASS": cls,
+        **{f"_C{i}": convert for i, convert in nested.items()},
+    }
+    return _compile("\n".join(lines) + "\n", f"copy {cls.__name__}", namespace)
+
+
 def field_reader(field: Field) -> Converter:
     """Return the function making the rosidl value of a field from its store value.
 

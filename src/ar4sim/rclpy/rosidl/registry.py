@@ -17,7 +17,13 @@ from ar4sim.msgs.names import split_name
 from ar4sim.msgs.store import TypeStore
 
 from . import classes
-from .convert import Converter, field_reader, from_store_converter, to_store_converter
+from .convert import (
+    Converter,
+    copy_converter,
+    field_reader,
+    from_store_converter,
+    to_store_converter,
+)
 from .definition import EMPTY_STRUCTURE_REQUIRED_MEMBER_NAME
 from .fields import Field, make_field
 from .names import module_name
@@ -51,6 +57,7 @@ class InterfaceRegistry:
         self._fields: dict[str, tuple[Field, ...]] = {}
         self._to_store: dict[type, Converter] = {}
         self._from_store: dict[type, Converter] = {}
+        self._copy: dict[type, Converter] = {}
         # Re-entrant: a class is made with the classes of its fields.
         self._lock = threading.RLock()
 
@@ -184,6 +191,19 @@ class InterfaceRegistry:
             }
             found = from_store_converter(cls, fields, nested, classes.check_fields_default())
             self._from_store[cls] = found
+        return found
+
+    def copy_converter(self, cls: type) -> Converter:
+        """Return the function copying ``cls`` messages, a class of this registry."""
+        found = self._copy.get(cls)
+        if found is None:
+            fields = self.fields(cls.__interface_type__)  # type: ignore[attr-defined]
+            nested = {
+                i: self.copy_converter(_nested_class(cls, f))
+                for i, f in enumerate(fields) if f.message
+            }
+            found = copy_converter(cls, fields, nested)
+            self._copy[cls] = found
         return found
 
 
