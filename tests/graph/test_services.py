@@ -9,6 +9,7 @@ from ar4sim.graph import (
     Node,
     ServiceCallError,
     ServiceTimeoutError,
+    ServiceUnavailableError,
     SingleThreadedExecutor,
 )
 
@@ -56,6 +57,14 @@ def test_service_that_never_answers_gives_a_clear_timeout(ctx: Context) -> None:
     with pytest.raises(ServiceTimeoutError, match="/silent_add .*no response within 0.3 s"):
         client.call(client.new_request(a=1, b=2), timeout_s=0.3)
     assert time.monotonic() - started < 2.0
+
+
+def test_call_nobody_serves_ends_at_once_saying_so(ctx: Context) -> None:
+    client = Node(ctx, "early").create_client(ADD, "/nobody_serves_this")
+    started = time.monotonic()
+    with pytest.raises(ServiceUnavailableError, match="no server of service /nobody_serves_this"):
+        client.call(client.new_request(a=1, b=2), timeout_s=5.0)
+    assert time.monotonic() - started < 2.0  # not the 5 s timeout
 
 
 def test_wait_for_missing_service_returns_false(ctx: Context) -> None:

@@ -168,6 +168,18 @@ def test_service_client_sync_async_and_coroutine_callbacks(context, executor) ->
     assert inside[0].success is True
 
 
+def test_a_request_nobody_serves_stays_pending_as_in_rclpy(context, executor) -> None:
+    node = Node("asker", context=context)
+    executor.add_node(node)
+    client = node.create_client(SetBool, "/nobody_serves_this")
+    future = client.call_async(SetBool.Request(data=True))
+    executor.spin_until_future_complete(future, timeout_sec=0.5)
+    assert not future.done()
+    started = time.monotonic()
+    assert client.call(SetBool.Request(), timeout_sec=0.3) is None
+    assert time.monotonic() - started >= 0.3
+
+
 def test_callback_exception_is_raised_from_spin_once(context, executor) -> None:
     node = Node("raiser", context=context)
     executor.add_node(node)

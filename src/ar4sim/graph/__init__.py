@@ -24,6 +24,7 @@ from ar4sim.graph.errors import (
     InvalidQoSError,
     ServiceCallError,
     ServiceTimeoutError,
+    ServiceUnavailableError,
 )
 from ar4sim.graph.executors import Executor, MultiThreadedExecutor, SingleThreadedExecutor
 from ar4sim.graph.future import Future
@@ -86,6 +87,7 @@ __all__ = [
     "ReliabilityPolicy",
     "ServiceCallError",
     "ServiceTimeoutError",
+    "ServiceUnavailableError",
     "Service",
     "SetResult",
     "SingleThreadedExecutor",

@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 import itertools
+import time
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph import attachment
 from ar4sim.graph.callback_groups import CallbackGroup
-from ar4sim.graph.errors import GraphError, ServiceCallError, ServiceTimeoutError
+from ar4sim.graph.errors import (
+    GraphError,
+    ServiceCallError,
+    ServiceTimeoutError,
+    ServiceUnavailableError,
+)
 from ar4sim.graph.future import Future
 from ar4sim.graph.keyexpr import data_key
 from ar4sim.graph.liveliness import EntityKind
@@ -126,14 +132,26 @@ class Client:
                     ServiceCallError(f"service {name} sent an unreadable {response_type}: {exc}")
                 )
 
+        sent = time.monotonic()
+
         def on_done() -> None:
-            if not future.done():
+            if future.done():
+                return
+            if time.monotonic() - sent < 0.9 * timeout:
+                # Zenoh ends a query at once when no queryable matches its key.
                 future.set_exception(
-                    ServiceTimeoutError(
-                        f"service {name} ({self.srv_type}) gave no response within "
-                        f"{timeout:g} s; is its server running and spinning?"
+                    ServiceUnavailableError(
+                        f"no server of service {name} ({self.srv_type}) is there to answer; "
+                        "is it running? (`ar4sim service list` shows the services there are)"
                     )
                 )
+                return
+            future.set_exception(
+                ServiceTimeoutError(
+                    f"service {name} ({self.srv_type}) gave no response within "
+                    f"{timeout:g} s; is its server running and spinning?"
+                )
+            )
 
         self.node.context.session.get(
             self.key,

@@ -19,6 +19,10 @@ class ServiceTimeoutError(GraphError, TimeoutError):
     """A service call got no response within its timeout."""
 
 
+class ServiceUnavailableError(ServiceTimeoutError):
+    """A service call found no server to answer it: the call ended before its timeout."""
+
+
 class ServiceCallError(GraphError, RuntimeError):
     """A service answered with an error, or its response could not be read."""
 

@@ -14,6 +14,7 @@ import time
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph.callback_groups import CallbackGroup
+from ar4sim.graph.errors import ServiceUnavailableError
 from ar4sim.graph.future import Future as GraphFuture
 from ar4sim.rclpy.exceptions import InvalidHandle
 from ar4sim.rclpy.impl.convert import from_store, to_store, type_name_of
@@ -70,6 +71,10 @@ class Client:
                 if self._pending_requests.get(sequence) is not future:
                     return  # removed: the caller gave up on it
             error = done.exception()
+            if isinstance(error, ServiceUnavailableError):
+                # rclpy's request to a service nobody serves is simply never answered: the
+                # future stays pending, and `call` returns None after its timeout.
+                return
             if error is not None:
                 future.set_exception(error)
             else:
