@@ -46,6 +46,13 @@ BUILTIN: tuple[Executable, ...] = (
                description="motion planning and execution of one arm, aware of the other arms"),
     Executable("moveit_servo", "servo_node", "ar4sim.nodes.moveit_servo.node:main",
                description="real-time jogging of one arm from twist, joint jog or pose commands"),
+    Executable("joy", "joy_node", "ar4sim.nodes.joy.node:main",
+               description="a gamepad on joy (sensor_msgs/Joy) in joy_node's Xbox order, via SDL2"),
+    Executable("joy", "game_controller_node", "ar4sim.nodes.joy.node:game_controller_main",
+               description="a gamepad on joy (sensor_msgs/Joy) in SDL's GameController order"),
+    Executable("annin_ar4_joystick_servo", "joystick_servo.py",
+               "ar4sim.nodes.annin_ar4_joystick_servo.joystick_servo:main",
+               description="a gamepad's /joy drives one arm at a time through servo_node"),
 )
 
 
