@@ -10,8 +10,9 @@ Then the shipped launches, each a child process on a graph of the bench's own:
 `annin_ar4_moveit_config moveit.launch.py use_sim_time:=True moveit_servo:=True`; this process
 is the client. `latency_ms_p50`: from a +y twist published (at rest) to the arrival of the
 first /joint_states whose positions moved, in sim time (the bench node's clock, which stamps
-the twists) and wall time, median of LATENCY_TRIALS. `speed_error_fraction`: a constant
-0.02 m/s twist streamed at 20 Hz for 5 s; the tip speed from FK of /joint_states over its
+the twists) and wall time, median of LATENCY_TRIALS; `latency_beyond_expected_ms_p50` is that
+less the config's max_expected_latency, which servo adds on purpose. `speed_error_fraction`: a
+constant 0.02 m/s twist streamed at 20 Hz for 5 s; the tip speed from FK of /joint_states over its
 steady part (the first second left out), |v − 0.02| / 0.02, in sim time (`_wall`: per wall
 second). Prints one JSON line.
 """
@@ -269,11 +270,17 @@ def main() -> int:
                 speed = tracking(client, robot)
             finally:
                 client.close()
+    latency_sim_ms = statistics.median(t[0] for t in trials)
+    # Servo stamps each new point `max_expected_latency` ahead, so the controller starts it that
+    # much later by design; what is left is what the loop, the graph and the controller add.
+    expected_ms = 1000.0 * float(shipped_flat()["moveit_servo.max_expected_latency"])
     print(json.dumps({
         "cycle_ms_p50": {"25hz": round(at_25["p50"], 3), "100hz": round(at_100["p50"], 3)},
         "cycle_ms_p99": {"25hz": round(at_25["p99"], 3), "100hz": round(at_100["p99"], 3)},
-        "latency_ms_p50": {"sim": round(statistics.median(t[0] for t in trials), 1),
+        "latency_ms_p50": {"sim": round(latency_sim_ms, 1),
                            "wall": round(statistics.median(t[1] for t in trials), 1)},
+        "max_expected_latency_ms": expected_ms,
+        "latency_beyond_expected_ms_p50": round(latency_sim_ms - expected_ms, 1),
         "latency_trials": LATENCY_TRIALS,
         "publish_period_ms": 40.0,
         "speed_error_fraction": round(speed["sim"], 4),

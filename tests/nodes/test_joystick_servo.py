@@ -42,10 +42,14 @@ class Pad:
         self.store = self.context.store
         self.positions: dict[str, dict[str, float]] = {arm: {} for arm in ARMS}
         self.live: list[str] = []
+        self.statuses: dict[str, list[int]] = {arm: [] for arm in ARMS}
         for arm in ARMS:
             self.node.create_subscription(
                 "sensor_msgs/msg/JointState", f"/{arm}/joint_states",
                 lambda m, arm=arm: self._on_state(arm, m), 10)
+            self.node.create_subscription(
+                "moveit_msgs/msg/ServoStatus", f"/{arm}/servo_node/status",
+                lambda m, arm=arm: self.statuses[arm].append(int(m.code)), 10)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.node.create_subscription("std_msgs/msg/String", "/joystick_servo/live_arm",
                                       lambda m: self.live.append(str(m.data)), latched)
@@ -64,10 +68,10 @@ class Pad:
     def arm(self, arm: str) -> np.ndarray:
         return np.array([self.positions[arm][j] for j in JOINTS])
 
-    def move_to(self, arm: str, goal: list[float]) -> None:
+    def move_to(self, arm: str, goal: list[float], seconds: int = 1) -> None:
         s = self.store
         point = s.new("trajectory_msgs/msg/JointTrajectoryPoint", positions=goal,
-                      time_from_start=s.new("builtin_interfaces/msg/Duration", sec=1))
+                      time_from_start=s.new("builtin_interfaces/msg/Duration", sec=seconds))
         self.trajectory[arm].publish(s.new("trajectory_msgs/msg/JointTrajectory",
                                            joint_names=JOINTS, points=[point]))
 
@@ -103,7 +107,8 @@ def tip(q: np.ndarray) -> np.ndarray:
 def teleop() -> Iterator[tuple[System, Pad]]:
     world = System(["annin_ar4_multi_arm", "gazebo.launch.py"], graph_env())
     moveit = System(["annin_ar4_multi_arm", "moveit.launch.py"], world.env)
-    joystick = System(["annin_ar4_multi_arm", "joystick_servo.launch.py"], world.env)
+    joystick = System(["annin_ar4_multi_arm", "joystick_servo.launch.py",
+                       "check_collisions:=True"], world.env)
     pad = None
     try:
         world.start()
@@ -116,8 +121,9 @@ def teleop() -> Iterator[tuple[System, Pad]]:
                    20.0, "both arms' joint states")
         for arm in ARMS:
             pad.move_to(arm, READY)
-        for arm in ARMS:
-            joystick.wait_for_line(f"servo of arm '{arm}' takes twists", 90.0)
+        # Either arm's servo may answer first: look for both lines in the whole output.
+        wait_until(lambda: all(f"servo of arm '{arm}' takes twists" in joystick.output()
+                               for arm in ARMS), 90.0, "both servos taking twists")
         wait_until(lambda: all(np.allclose(pad.arm(a), READY, atol=2e-3) for a in ARMS),
                    20.0, "the ready pose")
         wait_until(lambda: moveit.output().count("You can start planning now!") == 2, 90.0,
@@ -166,6 +172,50 @@ def test_a_pad_with_too_few_axes_is_refused_and_the_arm_holds(
     pad.press([0.0, 0.5, 1.0, 0.0], seconds=1.0)
     joystick.wait_for_line("ignoring /joy: the Xbox mapping reads 6 axes", 5.0)
     assert np.allclose(pad.arm(live), before, atol=1e-4)
+
+
+def test_driving_one_arm_at_the_other_stops_short_of_it(teleop: tuple[System, Pad]) -> None:
+    joystick, pad = teleop
+    if pad.live[-1] != "left":
+        pad.press(REST, buttons=(BACK,))
+        pad.press(REST, seconds=0.2)
+        wait_until(lambda: pad.live[-1:] == ["left"], 5.0, "the left arm live")
+        # The switch sent the right arm's servo a zero twist: let it go stale (0.5 s) before
+        # commanding that arm's controller directly, or servo's hold would replace the goal.
+        time.sleep(1.5)
+    # The arms stand 1 m apart on x; turned to face each other, their tips are 0.17 m apart.
+    facing = {"left": [-1.57, 0.3, -0.5, 0.0, 0.8, 0.0], "right": [1.57, 0.3, -0.5, 0.0, 0.8, 0.0]}
+    for arm, goal in facing.items():
+        pad.move_to(arm, goal, seconds=3)
+    wait_until(lambda: all(np.allclose(pad.arm(a), facing[a], atol=2e-3) for a in ARMS),
+               20.0, "the arms facing each other")
+    start = tip(pad.arm("left"))
+    pad.statuses["left"].clear()
+    pad.press([-1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0], seconds=6.0)  # +x at 0.04 m/s
+    pad.press(REST, seconds=1.0)
+    travelled = tip(pad.arm("left"))[0] - start[0]
+    # 0.24 m were asked for; servo slowed as the gap closed and held short of contact.
+    assert 0.01 < travelled < 0.12, (travelled, joystick.output())
+    assert 4 in pad.statuses["left"], pad.statuses["left"]  # DECELERATE_FOR_COLLISION
+    assert not validity_contacts(pad, "left"), "the left arm touches the right one"
+    # Back one at a time, the right arm first: swung together, the two grippers would meet.
+    for arm in ("right", "left"):
+        pad.move_to(arm, READY, seconds=3)
+        wait_until(lambda arm=arm: np.allclose(pad.arm(arm), READY, atol=2e-3), 20.0,
+                   f"the {arm} arm at the ready pose again")
+
+
+def validity_contacts(pad: Pad, arm: str) -> list[tuple[str, str]]:
+    """Return the contacts move_group's scene (the other arm in it) finds for `arm` now."""
+    client = pad.node.create_client("moveit_msgs/srv/GetStateValidity",
+                                    f"/{arm}/check_state_validity")
+    assert client.wait_for_service(timeout_s=10.0)
+    s = pad.store
+    request = client.new_request(group_name="ar_manipulator")
+    request.robot_state.joint_state = s.new(
+        "sensor_msgs/msg/JointState", name=JOINTS, position=list(pad.arm(arm)))
+    answer = client.call(request, timeout_s=10.0)
+    return [(str(c.contact_body_1), str(c.contact_body_2)) for c in answer.contacts]
 
 
 def test_start_moves_the_live_arm_to_the_reset_pose(teleop: tuple[System, Pad]) -> None:

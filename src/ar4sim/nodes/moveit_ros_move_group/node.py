@@ -55,7 +55,12 @@ from ar4sim.nodes.moveit_ros_move_group.scene_interface import (
     SceneInterface,
     publish_hz,
 )
-from ar4sim.nodes.moveit_ros_move_group.world_feed import WorldFeed, WorldView, own_model_name
+from ar4sim.nodes.moveit_ros_move_group.world_feed import (
+    SceneWorld,
+    WorldFeed,
+    WorldView,
+    own_model_name,
+)
 from ar4sim.planning.cartesian import CartesianPlanner
 from ar4sim.planning.errors import PlanningError
 from ar4sim.planning.pipeline import MotionPlanner, PlanResult
@@ -160,7 +165,7 @@ class MoveGroup:
         self.planner_params_lock = threading.Lock()
         self._current: dict[str, float] = {}
         self._state_seen = threading.Event()
-        self._placements: dict[str, Any] = {}
+        self.scene_world = SceneWorld(self.scene, self.urdf, self.log)
         group = ReentrantCallbackGroup()
         node.create_subscription("sensor_msgs/msg/JointState", "joint_states",
                                  self._on_joint_states, 10, callback_group=group)
@@ -326,32 +331,11 @@ class MoveGroup:
         if not self.scene_lock.acquire(blocking=False):
             return False  # planning holds the scene: the next poll, 10 ms later, offers it again
         try:
-            self._take_arms(view)
-            self._take_world_models(view)
+            if self.scene_world.take(view):
+                self.scene_interface.world_models_changed()
         finally:
             self.scene_lock.release()
         return True
-
-    def _take_arms(self, view: WorldView) -> None:
-        try:
-            for arm in view.arms:
-                if self._placements.get(arm.robot_id) != arm.placement:
-                    self.scene.add_robot(arm.robot_id, self.urdf, arm.placement, arm.positions)
-                    self._placements[arm.robot_id] = arm.placement
-                    self.log.info(f"arm '{arm.robot_id}' in the scene at "
-                                  f"{tuple(round(v, 3) for v in arm.placement.position)}")
-                else:
-                    self.scene.set_robot_positions(arm.robot_id, arm.positions)
-        except PlanningError as exc:
-            self.log.warning(f"other arm not taken into the scene: {exc}")
-
-    def _take_world_models(self, view: WorldView) -> None:
-        try:
-            if view.models != tuple(self.scene.world_models().values()):
-                self.scene.set_world_models(view.models)
-                self.scene_interface.world_models_changed()
-        except PlanningError as exc:
-            self.log.warning(f"the world's models not taken into the scene: {exc}")
 
     def _on_execution_event(self, msg: Any) -> None:
         if str(msg.data) == "stop":

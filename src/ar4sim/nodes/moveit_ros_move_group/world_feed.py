@@ -22,7 +22,9 @@ from ar4sim.planning.objects import CollisionObject, Shape, write_mesh_file
 from ar4sim.sim.pose import Pose
 
 if TYPE_CHECKING:
+    from ar4sim.description.urdf import UrdfModel
     from ar4sim.graph import Node
+    from ar4sim.planning.scene import PlanningScene
 
 BASE_LINK = "base_link"
 
@@ -199,6 +201,43 @@ class WorldView:
 
     arms: tuple[OtherArm, ...]
     models: tuple[CollisionObject, ...]
+
+
+class SceneWorld:
+    """Keeps the other arms and the world's models of one PlanningScene as a WorldFeed sees them.
+
+    move_group's scene and servo's collision scene both follow the world through one of these.
+    The caller holds whatever lock guards its scene around `take`.
+    """
+
+    def __init__(self, scene: PlanningScene, urdf: UrdfModel, log: Any) -> None:
+        self.scene = scene
+        self.urdf = urdf
+        self.log = log
+        self._placements: dict[str, Pose] = {}
+
+    def take(self, view: WorldView) -> bool:
+        """Put `view` into the scene; return whether the world's models changed."""
+        from ar4sim.planning.errors import PlanningError
+
+        try:
+            for arm in view.arms:
+                if self._placements.get(arm.robot_id) != arm.placement:
+                    self.scene.add_robot(arm.robot_id, self.urdf, arm.placement, arm.positions)
+                    self._placements[arm.robot_id] = arm.placement
+                    self.log.info(f"arm '{arm.robot_id}' in the scene at "
+                                  f"{tuple(round(v, 3) for v in arm.placement.position)}")
+                else:
+                    self.scene.set_robot_positions(arm.robot_id, arm.positions)
+        except PlanningError as exc:
+            self.log.warning(f"other arm not taken into the scene: {exc}")
+        try:
+            if view.models != tuple(self.scene.world_models().values()):
+                self.scene.set_world_models(view.models)
+                return True
+        except PlanningError as exc:
+            self.log.warning(f"the world's models not taken into the scene: {exc}")
+        return False
 
 
 class WorldFeed:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import logging
 import threading
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -42,7 +42,9 @@ if TYPE_CHECKING:
     from ar4sim.description.srdf import SemanticModel
     from ar4sim.description.urdf import UrdfModel
     from ar4sim.graph import Context
+    from ar4sim.nodes.moveit_ros_move_group.world_feed import WorldFeed, WorldView
     from ar4sim.nodes.registry import RunContext
+    from ar4sim.planning.scene import PlanningScene
 
 NODE_NAME = "servo_node"
 ROBOT_DESCRIPTION = "robot_description"
@@ -111,6 +113,9 @@ class ServoNode:
         self.node = node
         self.log = node.get_logger()
         self.store = context.store
+        self.scene: PlanningScene | None = None
+        self.urdf: UrdfModel | None = None
+        self.scene_lock = threading.Lock()
         try:
             flat = {n: node.get_parameter(n).value for n in node.parameter_store.names()}
             self.params = read_parameters(flat)
@@ -124,6 +129,25 @@ class ServoNode:
             node.destroy_node()
             raise
         self.loop = loop
+        # With collision checking, the other arms and the world's models are obstacles too,
+        # followed as move_group follows them, at the collision check rate.
+        self.world: WorldFeed | None = None
+        if self.scene is not None:
+            from ar4sim.nodes.moveit_ros_move_group.world_feed import (
+                SceneWorld,
+                WorldFeed,
+                own_model_name,
+            )
+
+            scene_world = SceneWorld(self.scene, self.urdf, self.log)
+
+            def on_world(view: WorldView) -> None:
+                with self.scene_lock:
+                    scene_world.take(view)
+
+            self.world = WorldFeed(node, own_model_name(node.get_namespace()),
+                                   self.scene.group_joints, on_world,
+                                   period_s=1.0 / self.params.collision_check_rate)
         for name in self.params.unknown:
             self.log.warning(f"parameter moveit_servo.{name} is not a servo parameter; ignored")
         if not any(k.startswith(f"{KINEMATICS}.{self.params.move_group_name}.") for k in flat):
@@ -168,7 +192,13 @@ class ServoNode:
                                       joint_limits=joint_limits(flat))
             except PlanningError as exc:
                 raise ServoConfigError(f"collision checking: {exc}") from exc
-            collision = CollisionScale(scene.is_state_valid, self.robot,
+            self.scene, self.urdf = scene, urdf
+
+            def is_valid(positions: Sequence[float]) -> Any:
+                with self.scene_lock:  # the world feed moves the other arms meanwhile
+                    return scene.is_state_valid(positions)
+
+            collision = CollisionScale(is_valid, self.robot,
                                        p.self_collision_proximity_threshold,
                                        p.scene_collision_proximity_threshold,
                                        p.collision_check_rate)
@@ -258,6 +288,8 @@ class ServoNode:
 
     def close(self) -> None:
         """Leave the graph."""
+        if self.world is not None:
+            self.world.stop()
         self.executor.shutdown()
         self.node.destroy_node()
 
@@ -285,6 +317,8 @@ def main(run: RunContext) -> int:
                        f"'{servo.params.move_group_name}'; commands in "
                        f"{servo.robot.planning_frame}, output on {servo.params.command_out_topic}")
         run.ready.set()
+        if servo.world is not None:
+            servo.world.start()
         servo.run(run.shutdown)
     finally:
         servo.close()

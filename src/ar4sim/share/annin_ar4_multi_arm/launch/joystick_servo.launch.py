@@ -61,6 +61,10 @@ def generate_launch_description():
                               description="Prefix of every link and joint name of both arms"),
         DeclareLaunchArgument("deadzone", default_value="0.1",
                               description="joy_node's deadzone of the sticks"),
+        DeclareLaunchArgument("check_collisions", default_value="False",
+                              choices=["True", "False"],
+                              description="Servo slows and stops short of collisions, the "
+                                          "other arm's included"),
     ]
 
     robot_description = {"robot_description": xacro(
@@ -94,6 +98,7 @@ def generate_launch_description():
             output="screen",
             parameters=[
                 {"moveit_servo": servo_config},
+                {"moveit_servo.check_collisions": LaunchConfiguration("check_collisions")},
                 {"update_period": 0.01},
                 {"planning_group_name": "ar_manipulator"},
                 robot_description,
