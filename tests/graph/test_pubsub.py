@@ -270,3 +270,25 @@ def test_publish_form_copies_for_subscriptions_of_the_form_and_converts_once_for
     assert conversions == ["hello"]  # one store message for the cache and the store subscriber
     pub.destroy()
     assert pub.publish_form(sent, Text, to_store, copy) is False
+
+
+def test_a_direct_subscription_runs_in_the_publishing_thread_without_an_executor(
+    ctx: Context,
+) -> None:
+    import threading
+
+    node = Node(ctx, "direct")
+    seen: list[tuple[str, str]] = []
+    node.create_subscription(
+        "std_msgs/msg/String", "/direct", lambda m: seen.append(
+            (m.data, threading.current_thread().name)), 10, direct=True)
+    pub = node.create_publisher("std_msgs/msg/String", "/direct", 10)
+
+    def publish() -> None:
+        pub.publish(ctx.store.new("std_msgs/msg/String", data="now"))
+
+    thread = threading.Thread(target=publish, name="the publisher")
+    thread.start()
+    thread.join()
+    # Delivered before publish returned, on its thread, and nobody spun an executor.
+    assert seen == [("now", "the publisher")]

@@ -239,11 +239,15 @@ class Node:
         *,
         callback_group: CallbackGroup | None = None,
         form: type | None = None,
+        direct: bool = False,
     ) -> Subscription:
         """Call `callback(msg)` (in the executor) for each message of `msg_type` on `topic`.
 
         `form`: a class of the type other than the store's that `callback` takes as well
-        (see `Publisher.publish_form`).
+        (see `Publisher.publish_form`). `direct`: call `callback` at once in the thread that
+        delivers the message (a publisher's of this process, or the transport's) instead of
+        in the executor: for a short callback that guards its own state, it saves the hand-over
+        to another thread.
         """
         self._check_alive()
         subscription = Subscription(
@@ -253,6 +257,7 @@ class Node:
             callback,
             as_profile(qos_profile),
             callback_group or self.default_callback_group,
+            direct=direct,
             form=form,
         )
         self._track(subscription)

@@ -12,6 +12,7 @@ allows, a URDF file named as the first argument stands in for an empty robot_des
 
 from __future__ import annotations
 
+import threading
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.nodes.robot_state_publisher.transforms import (
@@ -70,9 +71,13 @@ class RobotStatePublisher:
             "std_msgs/msg/String", "robot_description", qos_profile_latched
         )
         node.add_on_set_parameters_callback(self._on_parameters)
+        # Joint states are turned into /tf in the thread that delivers them (in the dual-arm
+        # launch, the world's, right after the controller cycle that made them): a hand-over
+        # to an executor thread per message would cost more than the work itself.
+        self._joint_states_lock = threading.Lock()
         node.create_subscription(
             "sensor_msgs/msg/JointState", "joint_states", self._on_joint_states,
-            qos_profile_sensor_data,
+            qos_profile_sensor_data, direct=True,
         )
         self.description = str(description)
         self._publish_description()
@@ -95,6 +100,10 @@ class RobotStatePublisher:
         return tf_message(self.store, transforms, stamp)
 
     def _on_joint_states(self, msg: Any) -> None:
+        with self._joint_states_lock:  # messages of other processes come on another thread
+            self._take_joint_states(msg)
+
+    def _take_joint_states(self, msg: Any) -> None:
         names = list(msg.name)
         positions = list(msg.position)
         if len(positions) != len(names):
