@@ -23,6 +23,7 @@ from ar4sim.viewer.errors import ViewerError
 from ar4sim.viewer.graph_feed import GraphFeed, RobotFeed, model_for
 from ar4sim.viewer.robot_visuals import RobotVisuals, robot_visuals
 from ar4sim.viewer.scene import RobotDrawing, pose_of
+from ar4sim.viewer.teleop import KeyboardSeat
 from ar4sim.viewer.tf_buffer import Matrix
 from ar4sim.viewer.world_models import WorldModelsDrawing
 
@@ -104,6 +105,7 @@ class Viewer:
         self.demo = DemoMotion() if self.options.demo_motion else None
         self._robots: dict[str, _Robot] = {}
         self._models: dict[str, Any] = {}
+        self.keyboard = KeyboardSeat()  # which arm's teleop folder the page's jog keys drive
         self._setup_scene()
         self.world_models = WorldModelsDrawing(self.server.scene)
         self._executor = SingleThreadedExecutor()
@@ -167,6 +169,7 @@ class Viewer:
                     for robot in self._robots.values():
                         robot.panel.refresh_controllers()
                     self._find_move_groups()
+                    self._find_servos()
                 self.tick()
                 last_error = ""
             except Exception as exc:  # noqa: BLE001 - the page must outlive one bad update
@@ -269,6 +272,16 @@ class Viewer:
                 with self.server.atomic():
                     robot.panel.attach_planning(self.node, robot.drawing.path)
                 self.logger.info(f"planning panel for the move_group of {robot.feed.namespace}")
+
+    def _find_servos(self) -> None:
+        """Give each arm whose `<ns>/servo_node` serves switch_command_type a teleop panel."""
+        from ar4sim.viewer.teleop_panel import has_servo
+
+        for robot in list(self._robots.values()):
+            if robot.panel.teleop is None and has_servo(self.node, robot.feed.namespace):
+                with self.server.atomic():
+                    robot.panel.attach_teleop(self.node, self.keyboard)
+                self.logger.info(f"teleop panel for the servo_node of {robot.feed.namespace}")
 
     def _place_models(self, poses: dict[str, Matrix]) -> int:
         """Mark each world model that holds no drawn robot with labelled axes at its pose."""

@@ -4,7 +4,8 @@ A slider move becomes a trajectory goal for every joint of the arm's trajectory 
 sent at most every `SEND_PERIOD_S` while the slider is dragged. Until the user touches them, the
 sliders follow the arm's joint states and the goal marker rides on the end effector; a dragged
 marker is published as a geometry_msgs/PoseStamped on `<ns>/viewer/end_effector_goal` (world
-frame) for a planner.
+frame) for a planner. A "Planning" folder comes when the arm's move_group is found, a "Teleop"
+folder when its servo_node is.
 """
 
 from __future__ import annotations
@@ -31,6 +32,8 @@ from ar4sim.viewer.tf_buffer import Matrix
 if TYPE_CHECKING:
     from ar4sim.graph import Node
     from ar4sim.viewer.planning_panel import PlanningPanel
+    from ar4sim.viewer.teleop import KeyboardSeat
+    from ar4sim.viewer.teleop_panel import TeleopPanel
 
 SEND_PERIOD_S = 0.1
 GOAL_TOPIC = "viewer/end_effector_goal"
@@ -64,6 +67,7 @@ class ArmPanel:
         self.goal_pose: Matrix | None = None
         self._placing = False
         self.planning: PlanningPanel | None = None
+        self.teleop: TeleopPanel | None = None
         gui = server.gui
         self.folder = gui.add_folder(f"arm {robot.label}")
         with self.folder:
@@ -82,6 +86,9 @@ class ArmPanel:
             self.planning_md = gui.add_markdown(
                 f"*planning: no move_group is running for {robot.namespace or '/'} (no "
                 f"{in_namespace(robot.namespace, 'move_action')})*")
+            self.teleop_md = gui.add_markdown(
+                f"*teleop: no servo_node is running for {robot.namespace or '/'} (no "
+                f"{in_namespace(robot.namespace, 'servo_node/switch_command_type')})*")
         self.open_button.on_click(lambda _event: self._gripper(open_jaws=True))
         self.close_button.on_click(lambda _event: self._gripper(open_jaws=False))
         self.goal_publisher = node.create_publisher(
@@ -181,9 +188,17 @@ class ArmPanel:
         self.planning_md.visible = False
         return self.planning
 
+    def attach_teleop(self, node: Node, keyboard: KeyboardSeat) -> TeleopPanel:
+        """Add the "Teleop" folder for the arm's servo_node (found on the graph)."""
+        from ar4sim.viewer.teleop_panel import TeleopPanel
+
+        self.teleop = TeleopPanel(self, node, keyboard)
+        self.teleop_md.visible = False
+        return self.teleop
+
     # -- the viewer's loop ------------------------------------------------------------------------
     def tick(self, T_world_ee: Matrix | None) -> None:
-        """Follow joint states until touched, send a pending slider goal, place the marker."""
+        """Follow joint states, send a pending slider goal, place the marker, update teleop."""
         now = time.monotonic()
         with self._lock:
             send = self._dirty and now - self._last_send >= SEND_PERIOD_S
@@ -196,6 +211,8 @@ class ArmPanel:
             self._follow_joint_states()
         if T_world_ee is not None and self.goal_pose is None:
             self._place_marker(T_world_ee)
+        if self.teleop is not None:
+            self.teleop.tick(T_world_ee)
 
     def _place_marker(self, T_world_ee: Matrix) -> None:
         # The marker rides on the end effector until the user drags it somewhere.
@@ -242,6 +259,8 @@ class ArmPanel:
         """Take the panel and the marker off the page."""
         if self.planning is not None:
             self.planning.remove()
+        if self.teleop is not None:
+            self.teleop.remove()
         self.folder.remove()
         self.goal_marker.remove()
 
