@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from system.rig import System, graph_env
+from system.rig import System, graph_env, wait_until
 
 pytestmark = pytest.mark.timeout(240)
 
@@ -87,14 +87,6 @@ class Pad:
         self.executor.shutdown()
         self.context.close()
 
-
-def wait_until(condition: Any, timeout_s: float, what: str) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if condition():
-            return
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def tip(q: np.ndarray) -> np.ndarray:

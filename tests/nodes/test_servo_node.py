@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from system.rig import System, graph_env
+from system.rig import System, graph_env, wait_until
 
 pytestmark = pytest.mark.timeout(150)
 
@@ -83,14 +83,6 @@ class Client:
         self.executor.shutdown()
         self.context.close()
 
-
-def wait_until(condition: Any, timeout_s: float, what: str) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if condition():
-            return
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 @pytest.fixture(scope="module")

@@ -312,3 +312,13 @@ def positions(message: dict[str, Any], names: Iterable[str]) -> list[float]:
     """Return the positions of joints `names` in a JointState message."""
     by_name = dict(zip(message["name"], message["position"], strict=True))
     return [float(by_name[name]) for name in names]
+
+
+def wait_until(condition: Any, timeout_s: float, what: str) -> None:
+    """Return once `condition()` is true; raise AssertionError naming `what` after `timeout_s`."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if condition():
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")

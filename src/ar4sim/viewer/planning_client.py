@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING, Any
 
 from ar4sim.viewer.graph_feed import in_namespace
 from ar4sim.viewer.planning_requests import EXECUTE_TRAJECTORY, GET_POSITION_IK, MOVE_GROUP
+from ar4sim.viewer.service_calls import Done, call_service, guarded
 
 if TYPE_CHECKING:
     from ar4sim.graph import Node
 
-CALL_TIMEOUT_S = 5.0
 SEMANTIC_TOPIC = "robot_description_semantic"
 SEMANTIC_PARAMETER = "robot_description_semantic"
 SERVICES = {
@@ -30,26 +30,12 @@ SERVICES = {
     "get_planning_scene": "moveit_msgs/srv/GetPlanningScene",
     "apply_planning_scene": "moveit_msgs/srv/ApplyPlanningScene",
 }
-#: What a callback of a goal or call gets: the answer (None on failure) and why it failed.
-Done = Callable[[Any, str], None]
 
 
 def has_move_group(node: Node, namespace: str) -> bool:
     """Return whether a move_group serves `<namespace>/move_action` now."""
     return bool(node.context.graph.wait_for_action_server(
         in_namespace(namespace, "move_action"), 0.0))
-
-
-def _guarded(node: Node, done: Done) -> Done:
-    """Return `done`, logging what it raises: a graph thread would swallow it silently."""
-
-    def call(answer: Any, error: str) -> None:
-        try:
-            done(answer, error)
-        except Exception as exc:  # noqa: BLE001 - said once in the log, the panel goes on
-            node.get_logger().error(f"planning panel: {type(exc).__name__}: {exc}")
-
-    return call
 
 
 class GoalRun:
@@ -141,31 +127,15 @@ class MoveGroupLink:
         return self.clients[service].new_request()
 
     def _call(self, client: Any, request: Any, done: Done) -> None:
-        done = _guarded(self.node, done)
-        # No readiness check first: under load the graph's view of a live server can lag, and
-        # a call to a missing one fails after its timeout all the same, saying so.
-        try:
-            future = client.call_async(request, timeout_s=CALL_TIMEOUT_S)
-        except Exception as exc:  # noqa: BLE001 - the panel says why; the viewer goes on
-            done(None, f"{client.service_name}: {type(exc).__name__}: {exc}")
-            return
+        call_service(self.node, client, request, done, "planning panel",
+                     " (is the move_group running?)")
 
-        def finished(f: Any) -> None:
-            error = f.exception()
-            if error is not None:
-                done(None, f"{client.service_name}: {error} (is the move_group running?)")
-            else:
-                done(f.result(), "")
-
-        future.add_done_callback(finished)
-
-    # -- actions ------------------------------------------------------------------------------
     def send(self, client: Any, goal: Any, run: GoalRun, done: Done) -> None:
         """Send `goal` on `client`'s action as `run`; `done(result | None, error)` when it ends.
 
         `done` is called exactly once, on this thread where the goal could not be sent.
         """
-        done = _guarded(self.node, done)
+        done = guarded(self.node, done, "planning panel")
 
         def on_result(f: Any) -> None:
             error = f.exception()

@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any
 from ar4sim.viewer.errors import ViewerError
 from ar4sim.viewer.graph_feed import in_namespace
 from ar4sim.viewer.scene import pose_of
+from ar4sim.viewer.service_calls import call_service
 from ar4sim.viewer.teleop import (
     DEFAULT_ANGULAR_RAD_S,
     DEFAULT_LINEAR_M_S,
@@ -55,7 +56,6 @@ SWITCH_SERVICE = f"{SERVO_NODE}/switch_command_type"
 PAUSE_SERVICE = f"{SERVO_NODE}/pause_servo"
 LIVE_ARM_TOPIC = "/joystick_servo/live_arm"
 TWIST_COMMAND_TYPE = 1  # moveit_msgs/srv/ServoCommandType TWIST
-CALL_TIMEOUT_S = 5.0
 #: A servo that said nothing for this long is shown as silent (it publishes every cycle).
 STATUS_SILENT_S = 1.0
 PAD_MARK = "the pad drives this arm"
@@ -252,21 +252,7 @@ class TeleopPanel:
 
     # -- servo: mode, pause, status ----------------------------------------------------------
     def _call(self, client: Any, request: Any, done: Any) -> None:
-        try:
-            future = client.call_async(request, timeout_s=CALL_TIMEOUT_S)
-        except Exception as exc:  # noqa: BLE001 - the panel says why; the viewer goes on
-            done(None, f"{client.service_name}: {type(exc).__name__}: {exc}")
-            return
-
-        def finished(f: Any) -> None:
-            error = f.exception()
-            try:
-                done(None if error is not None else f.result(),
-                     "" if error is None else f"{client.service_name}: {error}")
-            except Exception as exc:  # noqa: BLE001 - said in the log; the panel goes on
-                self.node.get_logger().error(f"teleop panel: {type(exc).__name__}: {exc}")
-
-        future.add_done_callback(finished)
+        call_service(self.node, client, request, done, "teleop panel")
 
     def _switch_to_twist(self) -> None:
         self._twist_mode = "asking"
