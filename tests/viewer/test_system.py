@@ -32,14 +32,17 @@ URL = re.compile(r"the viewer is at (http://\S+)")
 pytestmark = pytest.mark.timeout(150)
 
 
-def _until(condition: Callable[[], Any], timeout_s: float, what: str, log: Path) -> Any:
+def _until(condition: Callable[[], Any], timeout_s: float, what: str | Callable[[], str],
+           log: Path) -> Any:
+    """Return condition()'s first true value; fail saying `what` (a text, or made at the end)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         value = condition()
         if value:
             return value
         time.sleep(0.2)
-    pytest.fail(f"{what} within {timeout_s} s; launch output:\n{log.read_text()[-3000:]}")
+    said = what() if callable(what) else what
+    pytest.fail(f"{said} within {timeout_s} s; launch output:\n{log.read_text()[-3000:]}")
 
 
 def _own_graph() -> dict[str, str]:
@@ -94,7 +97,7 @@ def test_the_page_during_a_run_shows_both_arms_and_moves_one(
             executor.spin_once(timeout_s=0.05)
             return abs(joints.get("joint_1", 0.0) - goal) < 0.05
 
-        _until(arrived, 30, f"joint_1 never reached {goal:.3f} (at {joints})", log)
+        _until(arrived, 30, lambda: f"joint_1 never reached {goal:.3f} (at {joints})", log)
         after = settled_picture(browser)
         moved = yellow_mask(before) ^ yellow_mask(after)
         half = browser.width // 2
