@@ -166,7 +166,18 @@ def test_a_pad_with_too_few_axes_is_refused_and_the_arm_holds(
     assert np.allclose(pad.arm(live), before, atol=1e-4)
 
 
+def test_start_moves_the_live_arm_to_the_reset_pose(teleop: tuple[System, Pad]) -> None:
+    joystick, pad = teleop
+    live = pad.live[-1]
+    pad.press(REST, buttons=(START,))
+    pad.press(REST, seconds=0.2)
+    joystick.wait_for_line(f"arm '{live}' reset; servo runs again", 60.0)
+    assert np.allclose(tip(pad.arm(live)), RESET_POSITION, atol=0.005), (
+        tip(pad.arm(live)), joystick.output())
+
+
 def test_driving_one_arm_at_the_other_stops_short_of_it(teleop: tuple[System, Pad]) -> None:
+    # Last of the module: it leaves the arms facing each other.
     joystick, pad = teleop
     if pad.live[-1] != "left":
         pad.press(REST, buttons=(BACK,))
@@ -190,11 +201,6 @@ def test_driving_one_arm_at_the_other_stops_short_of_it(teleop: tuple[System, Pa
     assert 0.01 < travelled < 0.12, (travelled, joystick.output())
     assert 4 in pad.statuses["left"], pad.statuses["left"]  # DECELERATE_FOR_COLLISION
     assert not validity_contacts(pad, "left"), "the left arm touches the right one"
-    # Back one at a time, the right arm first: swung together, the two grippers would meet.
-    for arm in ("right", "left"):
-        pad.move_to(arm, READY, seconds=3)
-        wait_until(lambda arm=arm: np.allclose(pad.arm(arm), READY, atol=2e-3), 20.0,
-                   f"the {arm} arm at the ready pose again")
 
 
 def validity_contacts(pad: Pad, arm: str) -> list[tuple[str, str]]:
@@ -208,13 +214,3 @@ def validity_contacts(pad: Pad, arm: str) -> list[tuple[str, str]]:
         "sensor_msgs/msg/JointState", name=JOINTS, position=list(pad.arm(arm)))
     answer = client.call(request, timeout_s=10.0)
     return [(str(c.contact_body_1), str(c.contact_body_2)) for c in answer.contacts]
-
-
-def test_start_moves_the_live_arm_to_the_reset_pose(teleop: tuple[System, Pad]) -> None:
-    joystick, pad = teleop
-    live = pad.live[-1]
-    pad.press(REST, buttons=(START,))
-    pad.press(REST, seconds=0.2)
-    joystick.wait_for_line(f"arm '{live}' reset; servo runs again", 60.0)
-    assert np.allclose(tip(pad.arm(live)), RESET_POSITION, atol=0.005), (
-        tip(pad.arm(live)), joystick.output())
