@@ -118,10 +118,12 @@ def test_service_server_answers_the_client_and_service_call(run) -> None:
 def test_action_server_serves_the_client_and_send_goal(run) -> None:
     server = run("fibonacci_action_server.py")
     client = run("fibonacci_action_client.py", "5")
-    client.wait_for("Goal accepted :)")
-    client.wait_for("Received feedback: [0, 1, 1]")
     client.wait_for("Result: [0, 1, 1, 2, 3, 5]")
     assert client.finish() == 0, client.output()
+    # The goal's response and its first feedback travel apart (a reply and a topic), so either
+    # may be printed first, as with rclpy on DDS.
+    printed = client.output()
+    assert "Goal accepted :)" in printed and "Received feedback: [0, 1, 1]" in printed, printed
     sent = ar4sim("action", "send_goal", "/fibonacci", "example_interfaces/action/Fibonacci",
                   "{order: 5}", "--timeout", "20")
     result = sent.stdout.split("Result:", 1)[1].split("Goal finished with status:", 1)

@@ -60,7 +60,10 @@ class ArmPanel:
         self.commands = commands
         self._lock = threading.Lock()
         self._touched = False
-        self._syncing = False
+        # The thread setting the sliders to the joint states: viser runs a handle's callbacks
+        # in the setting thread, so its own updates are told from a user's (viser's thread)
+        # by thread, and a user's move during a follow is not lost.
+        self._syncing_thread: int | None = None
         self._dirty = False
         self._last_send = 0.0
         self.sent_goals = 0
@@ -89,6 +92,10 @@ class ArmPanel:
             self.teleop_md = gui.add_markdown(
                 f"*teleop: no servo_node is running for {robot.namespace or '/'} (no "
                 f"{in_namespace(robot.namespace, 'servo_node/switch_command_type')})*")
+        # When the viewer last set each slider itself: a slider updated later was moved on the
+        # page, even if viser has not called `_on_slider` for it yet.
+        self._followed_at = {name: slider.update_timestamp
+                             for name, slider in self.sliders.items()}
         self.open_button.on_click(lambda _event: self._gripper(open_jaws=True))
         self.close_button.on_click(lambda _event: self._gripper(open_jaws=False))
         self.goal_publisher = node.create_publisher(
@@ -120,7 +127,7 @@ class ArmPanel:
 
     # -- user input (viser's threads) ------------------------------------------------------------
     def _on_slider(self, event: Any) -> None:
-        if self._syncing:
+        if self._syncing_thread == threading.get_ident():
             return
         # A page may echo back a value the viewer set while following the joint states, after
         # the follow has ended: an update that only repeats where the joint is commands nothing.
@@ -244,7 +251,16 @@ class ArmPanel:
 
     def _follow_joint_states(self) -> None:
         positions = self.robot.joint_positions
-        self._syncing = True
+        moved = [name for name, slider in self.sliders.items()
+                 if slider.update_timestamp > self._followed_at[name] and name in positions
+                 and abs(float(slider.value) - positions[name]) >= 1e-3]
+        if moved:
+            # Moved on the page since the last follow: the user's value stays, and is sent.
+            with self._lock:
+                self._touched = True
+                self._dirty = True
+            return
+        self._syncing_thread = threading.get_ident()
         try:
             for name, slider in self.sliders.items():
                 if name in positions:
@@ -252,8 +268,9 @@ class ArmPanel:
                     value = positions[name] if joint is None else _clamp(positions[name], joint)
                     if abs(float(slider.value) - value) > 1e-4:
                         slider.value = value
+                    self._followed_at[name] = slider.update_timestamp
         finally:
-            self._syncing = False
+            self._syncing_thread = None
 
     def remove(self) -> None:
         """Take the panel and the marker off the page."""
