@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from ar4sim.cli import _graph
 from ar4sim.cli._graph import EXIT_OK, CommandFailedError, UsageError, command, print_line
+from ar4sim.planning.goal_messages import joint_constraints, pose_constraints
 
 if TYPE_CHECKING:
     from ar4sim.graph import Node, SingleThreadedExecutor
@@ -32,10 +33,6 @@ DEFAULT_GROUP = "ar_manipulator"
 DEFAULT_ATTEMPTS = 10
 DEFAULT_PLANNING_TIME_S = 5.0
 # A pose goal as MoveGroupInterface builds one: a 1 mm sphere and 1 mrad about each axis.
-POSE_POSITION_TOLERANCE_M = 0.001
-POSE_ORIENTATION_TOLERANCE_RAD = 0.001
-JOINT_TOLERANCE_RAD = 0.0001
-SPHERE = 2  # shape_msgs/msg/SolidPrimitive SPHERE
 FAILURE = 1  # exit status when a step did not answer SUCCESS
 
 
@@ -152,39 +149,6 @@ def _goal_constraints(args: argparse.Namespace, node: Node, namespace: str,
                              f"({', '.join(joints)}); --joints gave {len(args.joints)} values")
         positions = dict(zip(joints, args.joints, strict=True))
     return joint_constraints(positions)
-
-
-def joint_constraints(positions: dict[str, float]) -> dict[str, Any]:
-    """Return Constraints holding each joint at its position (MoveGroupInterface's tolerance)."""
-    return {"joint_constraints": [
-        {"joint_name": name, "position": float(value), "tolerance_above": JOINT_TOLERANCE_RAD,
-         "tolerance_below": JOINT_TOLERANCE_RAD, "weight": 1.0}
-        for name, value in positions.items()]}
-
-
-def pose_constraints(pose: list[float], link: str, frame: str) -> dict[str, Any]:
-    """Return Constraints for `link` at `pose` (x y z qx qy qz qw) in `frame`."""
-    x, y, z, qx, qy, qz, qw = pose
-    header = {"frame_id": frame}
-    return {
-        "position_constraints": [{
-            "header": header, "link_name": link,
-            "constraint_region": {
-                "primitives": [{"type": SPHERE, "dimensions": [POSE_POSITION_TOLERANCE_M]}],
-                "primitive_poses": [{"position": {"x": x, "y": y, "z": z},
-                                     "orientation": {"w": 1.0}}],
-            },
-            "weight": 1.0,
-        }],
-        "orientation_constraints": [{
-            "header": header, "link_name": link,
-            "orientation": {"x": qx, "y": qy, "z": qz, "w": qw},
-            "absolute_x_axis_tolerance": POSE_ORIENTATION_TOLERANCE_RAD,
-            "absolute_y_axis_tolerance": POSE_ORIENTATION_TOLERANCE_RAD,
-            "absolute_z_axis_tolerance": POSE_ORIENTATION_TOLERANCE_RAD,
-            "weight": 1.0,
-        }],
-    }
 
 
 def _descriptions(node: Node, namespace: str, timeout_s: float | None) -> tuple[Any, Any]:

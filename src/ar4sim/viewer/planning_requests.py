@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from ar4sim.planning import goal_messages
 from ar4sim.viewer.errors import ViewerError
 
 MOVE_GROUP = "moveit_msgs/action/MoveGroup"
@@ -22,7 +23,6 @@ EXECUTE_TRAJECTORY = "moveit_msgs/action/ExecuteTrajectory"
 GET_POSITION_IK = "moveit_msgs/srv/GetPositionIK"
 ERROR_CODES = "moveit_msgs/msg/MoveItErrorCodes"
 SUCCESS = 1
-JOINT_TOLERANCE_RAD = 1e-4
 #: RViz's defaults in this example's .rviz files (spec §5.1).
 DEFAULT_ATTEMPTS = 10
 DEFAULT_PLANNING_TIME_S = 5.0
@@ -68,10 +68,7 @@ def joint_constraints(positions: Mapping[str, float]) -> dict[str, Any]:
     """Return moveit_msgs/Constraints values holding each joint at its position."""
     if not positions:
         raise ViewerError("a joint goal needs at least one joint position")
-    return {"joint_constraints": [
-        {"joint_name": name, "position": float(value), "tolerance_above": JOINT_TOLERANCE_RAD,
-         "tolerance_below": JOINT_TOLERANCE_RAD, "weight": 1.0}
-        for name, value in positions.items()]}
+    return goal_messages.joint_constraints(positions)
 
 
 def move_group_goal(store: Any, group: str, positions: Mapping[str, float],

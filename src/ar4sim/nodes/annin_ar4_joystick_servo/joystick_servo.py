@@ -40,9 +40,6 @@ GRIPPER_COMMAND = "control_msgs/action/GripperCommand"
 MOVE_GROUP = "moveit_msgs/action/MoveGroup"
 TWIST_COMMAND_TYPE = 1  # ServoCommandType.Request.TWIST
 MOVEIT_SUCCESS = 1
-# Tolerances of the reset goal (m, rad), those pymoveit2's move_to_pose uses upstream.
-POSITION_TOLERANCE_M = 0.001
-ORIENTATION_TOLERANCE_RAD = 0.001
 WAIT_LOG_EVERY_S = 2.0
 LAYOUT_LOG_EVERY_S = 5.0
 
@@ -266,30 +263,15 @@ class JoystickServo:
     def reset_goal(self) -> Any:
         """Return the MoveGroup goal moving the end effector to the reset pose (plan and run)."""
         from ar4sim.msgs.yaml import fill_message
+        from ar4sim.planning.goal_messages import pose_constraints
 
-        x, y, z = self.reset_position
-        qx, qy, qz, qw = self.reset_orientation
-        header = {"frame_id": self.frame_id}
         return fill_message(self.store, f"{MOVE_GROUP}_Goal", {
             "request": {
                 "group_name": self.group,
                 "start_state": {"is_diff": True},
-                "goal_constraints": [{
-                    "position_constraints": [{
-                        "header": header, "link_name": self.end_effector,
-                        "constraint_region": {
-                            "primitives": [{"type": 2, "dimensions": [POSITION_TOLERANCE_M]}],
-                            "primitive_poses": [{"position": {"x": x, "y": y, "z": z},
-                                                 "orientation": {"w": 1.0}}]},
-                        "weight": 1.0}],
-                    "orientation_constraints": [{
-                        "header": header, "link_name": self.end_effector,
-                        "orientation": {"x": qx, "y": qy, "z": qz, "w": qw},
-                        "absolute_x_axis_tolerance": ORIENTATION_TOLERANCE_RAD,
-                        "absolute_y_axis_tolerance": ORIENTATION_TOLERANCE_RAD,
-                        "absolute_z_axis_tolerance": ORIENTATION_TOLERANCE_RAD,
-                        "weight": 1.0}],
-                }],
+                "goal_constraints": [pose_constraints(
+                    [*self.reset_position, *self.reset_orientation], self.end_effector,
+                    self.frame_id)],
                 "planner_id": self.planner_id,
                 "num_planning_attempts": 5,
                 "allowed_planning_time": 5.0,
