@@ -35,6 +35,7 @@ from ar4sim.description.urdf import parse_urdf
 from ar4sim.description.xacro import process_xacro
 from ar4sim.graph import Context, MultiThreadedExecutor, Node
 from ar4sim.packages.index import get_package_share_directory
+from ar4sim.parameter_tree import flatten
 from ar4sim.servo.commands import CommandType, TwistCommand
 from ar4sim.servo.loop import ServoLoop
 from ar4sim.servo.parameters import read_parameters
@@ -54,16 +55,6 @@ LATENCY_TRIALS = 5
 CYCLE_SECONDS = 8.0
 MOVED_RAD = 1e-5
 SERVO_READY = "Servo initialized successfully"
-
-
-def flatten(tree: dict[str, Any], prefix: str) -> dict[str, Any]:
-    flat: dict[str, Any] = {}
-    for key, value in tree.items():
-        if isinstance(value, dict):
-            flat.update(flatten(value, f"{prefix}.{key}"))
-        else:
-            flat[f"{prefix}.{key}"] = value
-    return flat
 
 
 def shipped_flat() -> dict[str, Any]:

@@ -2,7 +2,8 @@
 
 A node's parameters are flat, dotted names; the configs that move_group and servo_node read
 (planner configs, joint limits, controllers) are trees. One place turns the first into the
-second, for every reader.
+second, for every reader, and the second into the first (`flatten`, as a node is handed a
+YAML mapping: for benches and tests that build a node's parameters from a config file).
 """
 
 from __future__ import annotations
@@ -37,3 +38,15 @@ def unflatten(flat: Mapping[str, Any], prefix: str) -> dict[str, Any]:
         value = flat[name]
         node[parts[-1]] = list(value) if isinstance(value, tuple) else value
     return nested
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Return the dotted names of every value in nested `tree`, under `prefix.` if given."""
+    flat: dict[str, Any] = {}
+    for key, value in tree.items():
+        name = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping):
+            flat.update(flatten(value, name))
+        else:
+            flat[name] = value
+    return flat

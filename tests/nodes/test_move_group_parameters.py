@@ -14,17 +14,8 @@ from ar4sim.nodes.moveit_ros_move_group.parameters import (
     unflatten,
 )
 from ar4sim.packages.index import get_package_share_directory
+from ar4sim.parameter_tree import flatten
 from description.ar4_files import moveit_parameters
-
-
-def flatten(prefix: str, value: Any, out: dict[str, Any]) -> dict[str, Any]:
-    """Flatten nested mappings into dotted names, as ROS 2 parameters are named."""
-    if isinstance(value, dict):
-        for key, child in value.items():
-            flatten(f"{prefix}.{key}" if prefix else str(key), child, out)
-    else:
-        out[prefix] = value
-    return out
 
 
 def config(name: str) -> Any:
@@ -61,7 +52,7 @@ def move_group_parameters(model: str = "mk3") -> dict[str, Any]:
 
 @pytest.fixture(scope="module")
 def flat() -> dict[str, Any]:
-    return flatten("", move_group_parameters(), {})
+    return flatten(move_group_parameters())
 
 
 def test_the_launch_parameters_read_into_the_planning_configuration(flat: dict[str, Any]) -> None:

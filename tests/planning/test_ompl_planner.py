@@ -7,7 +7,6 @@ import random
 import textwrap
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -17,6 +16,7 @@ from ar4sim.description.kinematics import KinematicTree
 from ar4sim.description.srdf import parse_srdf
 from ar4sim.description.urdf import parse_urdf
 from ar4sim.packages.index import get_package_share_directory
+from ar4sim.parameter_tree import flatten
 from ar4sim.planning.error_codes import MoveItErrorCodes
 from ar4sim.planning.ompl_planner import (
     GoalRegion,
@@ -69,16 +69,6 @@ set_ompl_log_level("error")
 @pytest.fixture(scope="module")
 def ar4() -> OmplPipelineConfig:
     return load_ompl_config(CONFIG_FILE)
-
-
-def _flatten(tree: Any, prefix: str) -> dict[str, Any]:
-    """Flatten nested mappings into dotted parameter names, as ROS does for a loaded YAML dict."""
-    if not isinstance(tree, dict):
-        return {prefix: tree}
-    flat: dict[str, Any] = {}
-    for key, value in tree.items():
-        flat.update(_flatten(value, f"{prefix}.{key}"))
-    return flat
 
 
 def _write(tmp_path: Path, text: str) -> Path:
@@ -137,7 +127,7 @@ def test_ar4_file_parameters_carry_the_spec_values(ar4: OmplPipelineConfig) -> N
 
 def test_flattened_parameters_give_the_same_config(ar4: OmplPipelineConfig) -> None:
     document = yaml.safe_load(CONFIG_FILE.read_text())
-    flat = _flatten(document, "ompl")
+    flat = flatten(document, "ompl")
     # ROS parameters arrive as text where a launch file wrote text: "10e-6" must still read.
     flat["ompl.planner_configs.TRRTkConfigDefault.init_temperature"] = "10e-6"
     flat["ompl.planner_configs.RRTstarkConfigDefault.delay_collision_checking"] = "1"

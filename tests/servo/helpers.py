@@ -6,7 +6,7 @@ a well-tracking controller behaves (a real one lags by the window's latency).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
@@ -15,6 +15,7 @@ import numpy as np
 import yaml
 
 from ar4sim.packages.index import get_package_share_directory
+from ar4sim.parameter_tree import flatten
 from ar4sim.servo.commands import Command, CommandType
 from ar4sim.servo.loop import CycleOutput, ServoLoop
 from ar4sim.servo.parameters import ServoParameters, read_parameters
@@ -25,17 +26,6 @@ from planning.test_kinematics import robot
 GROUP = "ar_manipulator"
 # A well-conditioned pose in front of the arm (condition number ≈ 17).
 READY = np.array([0.0, 0.3, -0.5, 0.0, 0.8, 0.0])
-
-
-def flatten(tree: Mapping[str, Any], prefix: str) -> dict[str, Any]:
-    """Return a YAML mapping as the flattened `prefix.a.b` parameters a launch hands over."""
-    flat: dict[str, Any] = {}
-    for key, value in tree.items():
-        if isinstance(value, Mapping):
-            flat.update(flatten(value, f"{prefix}.{key}"))
-        else:
-            flat[f"{prefix}.{key}"] = value
-    return flat
 
 
 def shipped_flat() -> dict[str, Any]:
