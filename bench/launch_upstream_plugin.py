@@ -11,6 +11,8 @@ import json
 import os
 from typing import Any
 
+import osrf_pycommon.process_utils  # noqa: F401 - ROS 2's `launch` imports it; tests rely on that
+
 from ar4sim.launch.compat_aliases import ros_launch_aliases
 
 _ALIASES = ros_launch_aliases()

@@ -60,7 +60,7 @@ def test_declare_argument_choices_and_required(run_launch: Runner) -> None:
     assert "mk4" in out and "mk1, mk2, mk3" in out
     code, out = run_launch(DeclareLaunchArgument("needed"), LogInfo(msg="never"))
     assert code == 1
-    assert "required launch argument 'needed'" in out and "never" not in out
+    assert "Required launch argument 'needed'" in out and "never" not in out
 
 
 def test_declare_argument_description_names_choices() -> None:
@@ -105,16 +105,20 @@ def test_group_without_forwarding_sees_only_kept(run_launch: Runner) -> None:
     assert "x=<unset>" in out and "kept=k" in out
 
 
-def test_include_passes_arguments_in_its_own_scope(run_launch: Runner) -> None:
+def test_include_arguments_stay_set_after_it_unless_grouped(run_launch: Runner) -> None:
+    # As in ROS 2 Jazzy: an include opens no scope; a GroupAction (scoped by default) does.
     inner = LaunchDescription(
         [DeclareLaunchArgument("who", default_value="nobody"), log_config("who")]
     )
     code, out = run_launch(
-        IncludeLaunchDescription(inner, launch_arguments=[("who", "left")]),
+        GroupAction([IncludeLaunchDescription(inner, launch_arguments=[("who", "left")])]),
+        log_config("who"),
+        IncludeLaunchDescription(inner, launch_arguments=[("who", "right")]),
         log_config("who"),
     )
     assert code == 0
-    assert "who=left" in out and "who=<unset>" in out
+    assert out.count("who=left") == 1 and "who=<unset>" in out
+    assert out.count("who=right") == 2, out
 
 
 def test_set_environment_variable_reaches_processes_not_this_process(run_launch: Runner) -> None:
@@ -149,19 +153,19 @@ def test_timer_action_fires_after_period(run_launch: Runner) -> None:
     assert out.index("first") < out.index("fired")
 
 
-def test_shutdown_action_stops_with_reason_and_nonzero_code(run_launch: Runner) -> None:
+def test_shutdown_action_stops_with_reason_and_code_0(run_launch: Runner) -> None:
     code, out = run_launch(
         RegisterEventHandler(OnShutdown(on_shutdown=[LogInfo(msg="on-shutdown ran")])),
         Shutdown(reason="enough"),
         TimerAction(period=5.0, actions=[LogInfo(msg="too late")]),
     )
-    assert code == 1
+    assert code == 0  # a Shutdown ends a launch with 0, as in ROS 2
     assert "enough" in out and "on-shutdown ran" in out and "too late" not in out
 
 
 def test_emit_event(run_launch: Runner) -> None:
     code, out = run_launch(EmitEvent(event=ShutdownEvent(reason="emitted")))
-    assert code == 1 and "emitted" in out
+    assert code == 0 and "emitted" in out  # a Shutdown ends a launch with 0, as in ROS 2
 
 
 def test_error_in_an_action_fails_the_launch(run_launch: Runner) -> None:

@@ -102,7 +102,7 @@ def test_unknown_argument_warns_and_required_argument_errors(tmp_path: Path) -> 
         "        LogInfo(msg=['need=', LaunchConfiguration('need')])])\n"
     )
     done = ar4sim("launch", str(launch))
-    assert done.returncode == 1 and "required launch argument 'need'" in done.stderr
+    assert done.returncode == 1 and "Required launch argument 'need'" in done.stderr
     done = ar4sim("launch", str(launch), "need:=1", "extra:=2")
     assert done.returncode == 0, done.stderr
     assert "argument 'extra' is not declared" in done.stderr

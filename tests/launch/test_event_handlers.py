@@ -76,7 +76,7 @@ def test_on_exit_shutdown_stops_everything_with_reason(run_launch: Runner) -> No
     code, out = run_launch(
         sleeper, python("import sys; sys.exit(2)", name="critical", on_exit=[Shutdown()])
     )
-    assert code == 1
+    assert code == 0  # a Shutdown ends a launch with 0, as in ROS 2
     assert "process critical-2 exited with code 2" in out
     assert "[sleeper-1]: sending signal 'SIGINT'" in out
 
@@ -93,7 +93,7 @@ def test_shutdown_escalates_to_sigterm_for_a_process_ignoring_sigint(run_launch:
         TimerAction(period=0.5, actions=[Shutdown(reason="test over")]),
         timeouts_s=0.3,
     )
-    assert code == 1
+    assert code == 0  # a Shutdown ends a launch with 0, as in ROS 2
     assert "sending signal 'SIGINT'" in out and "sending signal 'SIGTERM'" in out
     assert "exit code -15" in out
 
@@ -120,4 +120,4 @@ def test_on_shutdown_handler_gets_reason(run_launch: Runner) -> None:
         ),
         Shutdown(reason="planned"),
     )
-    assert code == 1 and "bye: planned" in out
+    assert code == 0 and "bye: planned" in out  # a Shutdown ends a launch with 0, as in ROS 2

@@ -86,13 +86,17 @@ def test_include_with_args_and_dirname(run_launch: Runner, tmp_path: Path) -> No
         '<log message="who=$(var who) dir=$(dirname) file=$(filename)"/></launch>'
     )
     description = xml(
-        f'<include file="{inner}"><arg name="who" value="left"/></include>'
-        '<log message="outside who=$(var who unset)"/>'
+        f'<group><include file="{inner}"><arg name="who" value="left"/></include></group>'
+        '<log message="outside the group who=$(var who unset)"/>'
+        f'<include file="{inner}"><arg name="who" value="right"/></include>'
+        '<log message="after the include who=$(var who unset)"/>'
     )
     code, out = run_launch(description)
     assert code == 0, out
     assert f"who=left dir={tmp_path} file={inner}" in out
-    assert "outside who=unset" in out
+    # As in ROS 2: a group keeps its include's arguments in; a bare include lets them out.
+    assert "outside the group who=unset" in out
+    assert "after the include who=right" in out
 
 
 def test_include_of_missing_file_names_it(run_launch: Runner, tmp_path: Path) -> None:
@@ -113,7 +117,7 @@ def test_executable_set_env_timer_and_shutdown(run_launch: Runner) -> None:
         """
     )
     code, out = run_launch(description)
-    assert code == 1  # a Shutdown action ends the launch with a non-zero code
+    assert code == 0  # a Shutdown ends a launch with 0, as in ROS 2
     assert "[show-1] from-xml" in out and "timer done" in out
 
 
@@ -192,7 +196,7 @@ def test_seed_node_arg_children_become_named_args(run_launch: Runner) -> None:
         """
     )
     code, out = run_launch(description)
-    assert code == 1, out
+    assert code == 0, out  # a Shutdown ends a launch with 0, as in ROS 2
     line = next(x for x in out.splitlines() if "] echo {" in x)
     seen = json.loads(line.split("echo ", 1)[1])
     assert seen["named"] == {"greeting": "hello world", "count": "2"}

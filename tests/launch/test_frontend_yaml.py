@@ -132,5 +132,5 @@ launch:
 """
     )
     code, out = run_launch(description)
-    assert code == 1, out
+    assert code == 0, out  # a Shutdown ends a launch with 0, as in ROS 2
     assert "[show-1] from-yaml" in out and "yaml timer" in out

@@ -42,7 +42,7 @@ def test_node_gets_ros_arguments_and_named_args(run_launch: Runner, processes: b
         stop_after(3.0 if processes else 0.5),
         processes=processes,
     )
-    assert code == 1, out  # ended by a Shutdown action
+    assert code == 0, out  # a Shutdown ends a launch with 0, as in ROS 2
     (seen,) = echo_lines(out)
     argv = seen["argv"]
     assert argv[:2] == ["positional", "--ros-args"]
@@ -163,6 +163,6 @@ def test_embedded_node_ignoring_shutdown_is_left_behind_not_waited_for(run_launc
         timeouts_s=0.2,
     )
     assert time.monotonic() - start < 5
-    assert code == 1
+    assert code == 0  # a Shutdown ends a launch with 0, as in ROS 2
     assert "sending signal 'SIGTERM'" in out and "sending signal 'SIGKILL'" in out
     assert "did not stop; its thread is left behind" in out

@@ -41,7 +41,7 @@ def test_gz_sim_on_exit_shutdown_stops_the_launch(run_launch: Runner) -> None:
     code, out = run_launch(
         gz_sim(gz_args="--exit 2", on_exit_shutdown="True"), registry=with_failing_world_server()
     )
-    assert code == 1
+    assert code == 0  # a Shutdown ends a launch with 0, as in ROS 2
     assert 'echo {"argv": ["--exit", "2"' in out
     assert "process gz_server-1 exited with code 2" in out
 

@@ -39,20 +39,46 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         metavar="FILE_OR_ARG",
         help="the launch file in the package (when a package is given), then name:=value",
     )
-    parser.add_argument(
+    # As `ros2 launch`: -p and -s exclude each other, the rest combine.
+    shown = parser.add_mutually_exclusive_group()
+    shown.add_argument(
         "-s",
         "--show-args",
         "--show-arguments",
         action="store_true",
         help="show the launch file's arguments and exit",
     )
-    parser.add_argument(
+    shown.add_argument(
         "-p",
         "--print",
         "--print-description",
         dest="print_description",
         action="store_true",
         help="print the launch description and exit",
+    )
+    parser.add_argument(
+        "-n",
+        "--noninteractive",
+        action="store_true",
+        default=not sys.stdin.isatty(),
+        help="run with no terminal associated (the default when stdin is not a terminal)",
+    )
+    parser.add_argument(
+        "-a",
+        "--show-all-subprocesses-output",
+        action="store_true",
+        help="show every process's output on screen, whatever its 'output' says "
+        "(sets OVERRIDE_LAUNCH_PROCESS_OUTPUT=both)",
+    )
+    parser.add_argument(
+        "--launch-prefix",
+        help="a command put before every executable, e.g. --launch-prefix 'xterm -e gdb "
+        "--args' (the launch argument launch-prefix)",
+    )
+    parser.add_argument(
+        "--launch-prefix-filter",
+        help="a regular expression: the prefix goes only before executables whose name "
+        "matches it (needs --launch-prefix)",
     )
     parser.add_argument(
         "--processes",
@@ -112,6 +138,34 @@ def parse_launch_arguments(words: list[str]) -> list[tuple[str, str]]:
     return pairs
 
 
+def prefix_arguments(args: argparse.Namespace) -> list[tuple[str, str]]:
+    """Return `--launch-prefix` and its filter as the launch arguments that carry them.
+
+    Like `ros2 launch`, they go last, so they win over a `launch-prefix:=` given as well.
+    """
+    if args.launch_prefix_filter is not None and args.launch_prefix is None:
+        raise LaunchCommandError(
+            "--launch-prefix-filter needs --launch-prefix: the filter says which executables "
+            "the prefix goes before"
+        )
+    if args.launch_prefix_filter is not None:
+        import re
+
+        try:
+            re.compile(args.launch_prefix_filter)
+        except re.error as exc:
+            raise LaunchCommandError(
+                f"--launch-prefix-filter '{args.launch_prefix_filter}' is not a regular "
+                f"expression: {exc}"
+            ) from exc
+    out = []
+    if args.launch_prefix is not None:
+        out.append(("launch-prefix", args.launch_prefix))
+    if args.launch_prefix_filter is not None:
+        out.append(("launch-prefix-filter", args.launch_prefix_filter))
+    return out
+
+
 def format_arguments(arguments: list[DeclareLaunchArgument]) -> str:
     """Return the arguments the way `ros2 launch -s` prints them."""
     if not arguments:
@@ -137,22 +191,24 @@ def check_arguments(description: LaunchDescription, given: list[tuple[str, str]]
     """
     from ar4sim.launch.errors import InvalidLaunchArgumentError
 
-    declared = description.get_launch_arguments()
+    declared = description.get_launch_arguments_with_include_launch_description_actions()
     values = dict(given)
     warnings = []
-    names = {a.name for a in declared}
+    names = {a.name for a, _ in declared}
     for name in values:
         if name not in names:
             warnings.append(
                 f"argument '{name}' is not declared by the launch file (declared: "
                 f"{', '.join(sorted(names)) or 'none'}); passing it on anyway"
             )
-    for argument in declared:
+    for argument, includes in declared:
+        if includes is not None:
+            continue  # passed by an include, which checks them itself when it runs
         if argument.name in values:
             argument.check_value(values[argument.name])
         elif argument.default_value is None and not argument.conditionally_included:
             raise InvalidLaunchArgumentError(
-                f"required launch argument '{argument.name}' ({argument.description}) was not "
+                f"Required launch argument '{argument.name}' ({argument.description}) was not "
                 f"given; pass {argument.name}:=VALUE"
             )
     return warnings
@@ -169,8 +225,11 @@ def run_launch(args: argparse.Namespace) -> int:
     try:
         path, words = resolve_launch_file(args.package_or_path, list(args.rest))
         given = parse_launch_arguments(words)
+        prefix = prefix_arguments(args)
+        if args.show_all_subprocesses_output:
+            os.environ["OVERRIDE_LAUNCH_PROCESS_OUTPUT"] = "both"
         with ros_launch_aliases():
-            return _launch(path, given, args)
+            return _launch(path, given, prefix, args)
     except LaunchFileRaisedError as exc:
         from ar4sim.launch.utilities.user_traceback import format_user_traceback
 
@@ -186,7 +245,8 @@ def run_launch(args: argparse.Namespace) -> int:
         return 1
 
 
-def _launch(path: Path, given: list[tuple[str, str]], args: argparse.Namespace) -> int:
+def _launch(path: Path, given: list[tuple[str, str]], prefix: list[tuple[str, str]],
+            args: argparse.Namespace) -> int:
     from ar4sim.launch.actions.include_launch_description import IncludeLaunchDescription
     from ar4sim.launch.execution.runtime import RunOptions
     from ar4sim.launch.introspection import format_launch_description
@@ -208,9 +268,11 @@ def _launch(path: Path, given: list[tuple[str, str]], args: argparse.Namespace) 
         return 0
     for warning in check_arguments(description, given):
         print(f"[WARNING] [launch]: {warning}", file=sys.stderr)
+    given = given + prefix  # not the file's own arguments: no warning that it lacks them
     service = LaunchService(
         argv=[str(path), *(f"{k}:={v}" for k, v in given)],
         debug=args.debug,
+        noninteractive=args.noninteractive,
         options=RunOptions(processes=args.processes),
     )
     service.include_launch_description(

@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+    from ar4sim.launch.substitution import Substitution
 
 
 class AssignmentAction(Action):
@@ -41,6 +42,16 @@ class AssignmentAction(Action):
             parser.required_text(entity, "value"),
             condition=parser.parse_condition(entity),
         )
+
+    @property
+    def name(self) -> list[Substitution]:
+        """Return the name, as substitutions."""
+        return self.__name
+
+    @property
+    def value(self) -> list[Substitution]:
+        """Return the value, as substitutions."""
+        return self.__value
 
     def describe(self) -> str:
         """Return `ClassName(name, value)`."""

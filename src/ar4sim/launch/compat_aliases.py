@@ -20,11 +20,21 @@ _PREFIXES = {
     "launch": "ar4sim.launch",
     "launch_ros": "ar4sim.launch.launch_ros",
 }
+_SOURCES = "ar4sim.launch.launch_description_sources"
+# `launch_xml` and `launch_yaml` are packages of their own upstream, with the modules below.
 _EXACT = {
-    "launch_xml": "ar4sim.launch.launch_description_sources",
-    "launch_xml.launch_description_sources": "ar4sim.launch.launch_description_sources",
-    "launch_yaml": "ar4sim.launch.launch_description_sources",
-    "launch_yaml.launch_description_sources": "ar4sim.launch.launch_description_sources",
+    f"launch_{kind}{module}": target
+    for kind in ("xml", "yaml")
+    for module, target in (
+        ("", f"ar4sim.launch.frontend.launch_{kind}"),
+        (".entity", f"ar4sim.launch.frontend.launch_{kind}"),
+        (".parser", f"ar4sim.launch.frontend.launch_{kind}"),
+        (".launch_description_sources", _SOURCES),
+        (
+            f".launch_description_sources.{kind}_launch_description_source",
+            f"{_SOURCES}.{kind}_launch_description_source",
+        ),
+    )
 }
 
 _rule = prefix_rule(_PREFIXES, _EXACT)

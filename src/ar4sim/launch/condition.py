@@ -10,7 +10,10 @@ if TYPE_CHECKING:
 
 
 class Condition:
-    """A predicate over the launch context, evaluated when the action is visited."""
+    """A predicate over the launch context, evaluated when the action is visited.
+
+    Without a predicate the condition is false, as in ROS 2; subclasses override `evaluate`.
+    """
 
     def __init__(self, *, predicate: Callable[[LaunchContext], bool] | None = None) -> None:
         self._predicate = predicate
@@ -20,7 +23,7 @@ class Condition:
         return f"{type(self).__name__}()"
 
     def evaluate(self, context: LaunchContext) -> bool:
-        """Return whether the condition holds in `context`."""
+        """Return whether the condition holds in `context` (False when there is no predicate)."""
         if self._predicate is None:
-            raise NotImplementedError(f"{type(self).__name__} has no predicate")
+            return False
         return self._predicate(context)

@@ -15,12 +15,26 @@ class BaseEventHandler:
     """Answers the events `matcher` accepts; `handle` returns what to visit in response."""
 
     def __init__(self, *, matcher: Callable[[Event], bool], handle_once: bool = False) -> None:
+        if not callable(matcher):
+            raise TypeError(
+                f"an event handler's matcher must be a callable taking the event, got {matcher!r}"
+            )
         self._matcher = matcher
         self.handle_once = handle_once
 
+    @property
+    def handler_description(self) -> str | None:
+        """Return what the handler does, in words (subclasses say; None if unknown)."""
+        return None
+
+    @property
+    def matcher_description(self) -> str | None:
+        """Return which events the handler answers, in words (subclasses say; None if unknown)."""
+        return None
+
     def matches(self, event: Event) -> bool:
         """Return whether this handler answers `event`."""
-        return self._matcher(event)
+        return bool(self._matcher(event))
 
     def describe(self) -> str:
         """Return a readable form of the handler."""
@@ -51,8 +65,17 @@ class EventHandler(BaseEventHandler):
             self.entities: list[LaunchDescriptionEntity] = []
         elif isinstance(entities, LaunchDescriptionEntity):
             self.entities = [entities]
-        else:
+        elif isinstance(entities, Iterable) and not isinstance(entities, str | bytes):
             self.entities = list(entities)
+        else:
+            raise TypeError(
+                "an EventHandler's entities must be a LaunchDescriptionEntity or an iterable of "
+                f"them, got {type(entities).__name__}"
+            )
+
+    def describe_entities(self) -> list[LaunchDescriptionEntity]:
+        """Return the fixed entities, for introspection."""
+        return list(self.entities)
 
     def handle(self, event: Event, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
         """Return the fixed entities."""

@@ -15,8 +15,11 @@ class LaunchDescriptionEntity:
     """Something the launch service visits; visiting may return more entities to visit."""
 
     def describe(self) -> str:
-        """Return a one-line description of the entity, evaluating nothing."""
-        return f"{type(self).__name__}"
+        """Return a one-line description of the entity, evaluating nothing.
+
+        Every kind of entity says what it is: the base raises NotImplementedError, as in ROS 2.
+        """
+        raise NotImplementedError(f"{type(self).__name__} does not implement describe()")
 
     def describe_sub_entities(self) -> list[LaunchDescriptionEntity]:
         """Return the entities this one always yields, for introspection."""

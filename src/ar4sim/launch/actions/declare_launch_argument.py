@@ -49,7 +49,20 @@ class DeclareLaunchArgument(Action):
         )
         self.__choices = None if choices is None else [str(c) for c in choices]
         if self.__choices is not None and not self.__choices:
-            raise ValueError(f"launch argument '{name}' has an empty list of choices")
+            raise ValueError(
+                f"launch argument '{name}' has an empty list of choices; pass choices=None "
+                "to allow any value"
+            )
+        if (
+            self.__choices is not None
+            and isinstance(default_value, str)
+            and default_value not in self.__choices
+        ):
+            # Only a plain-text default can be checked before the launch runs.
+            raise InvalidLaunchArgumentError(
+                f"launch argument '{name}': provided default_value '{default_value}' is not in "
+                f"provided choices {self.__choices}"
+            )
         if description is None:
             self.__description = (
                 "no description given" if self.__choices is None else f"One of: {self.__choices}"
@@ -59,7 +72,7 @@ class DeclareLaunchArgument(Action):
             if self.__choices is not None:
                 sep = "" if description.endswith(".") else "."
                 self.__description += f"{sep} Valid choices are: {self.__choices}"
-        self.conditionally_included = False
+        self._conditionally_included = False
         """Set by LaunchDescription.get_launch_arguments when a condition guards it."""
 
     @classmethod
@@ -99,6 +112,11 @@ class DeclareLaunchArgument(Action):
         return self.__description
 
     @property
+    def conditionally_included(self) -> bool:
+        """Return whether the last get_launch_arguments found this argument under a condition."""
+        return self._conditionally_included
+
+    @property
     def choices(self) -> list[str] | None:
         """Return the allowed values, or None when any value is allowed."""
         return self.__choices
@@ -126,8 +144,8 @@ class DeclareLaunchArgument(Action):
         if self.__name not in context.launch_configurations:
             if self.__default is None:
                 raise InvalidLaunchArgumentError(
-                    f"required launch argument '{self.__name}' (description: "
-                    f"'{self.__description}') was not given; pass {self.__name}:=VALUE"
+                    f"Required launch argument '{self.__name}' (description: "
+                    f"'{self.__description}') was not provided; pass {self.__name}:=VALUE"
                 )
             context.launch_configurations[self.__name] = perform_substitutions(
                 context, self.__default

@@ -27,7 +27,7 @@ class GroupAction(Action):
 
     def __init__(
         self,
-        actions: Iterable[Action],
+        actions: Iterable[LaunchDescriptionEntity],
         *,
         scoped: bool = True,
         forwarding: bool = True,
@@ -54,7 +54,7 @@ class GroupAction(Action):
         for kept in entity.get_children("keep"):
             keep[tuple(parser.required_text(kept, "name"))] = parser.required_text(kept, "value")
             kept.assert_entity_completely_parsed()
-        actions: list[Action] = []
+        actions: list[LaunchDescriptionEntity] = []
         namespace = parser.text(entity, "ns", optional=True)
         if namespace is not None:
             actions.append(PushRosNamespace(namespace))
@@ -70,7 +70,7 @@ class GroupAction(Action):
         )
 
     @property
-    def actions(self) -> list[Action]:
+    def actions(self) -> list[LaunchDescriptionEntity]:
         """Return the grouped actions."""
         return self.__actions
 
@@ -83,26 +83,32 @@ class GroupAction(Action):
         return list(self.__actions)
 
     def execute(self, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
-        """Return the actions wrapped in the scope's push and pop."""
+        """Return the actions wrapped in the scope's push and pop.
+
+        A group that does not forward starts from the environment ar4sim was started with and
+        only the kept configurations; an unscoped group sets its configurations in the
+        enclosing scope (forwarding has no meaning there).
+        """
         from ar4sim.launch.actions.pop_environment import PopEnvironment
         from ar4sim.launch.actions.pop_launch_configurations import PopLaunchConfigurations
         from ar4sim.launch.actions.push_environment import PushEnvironment
         from ar4sim.launch.actions.push_launch_configurations import PushLaunchConfigurations
+        from ar4sim.launch.actions.reset_environment import ResetEnvironment
         from ar4sim.launch.actions.reset_launch_configurations import ResetLaunchConfigurations
         from ar4sim.launch.actions.set_launch_configuration import SetLaunchConfiguration
 
-        body: list[LaunchDescriptionEntity] = []
-        if self.__forwarding:
-            body.extend(SetLaunchConfiguration(k, v) for k, v in self.__configurations.items())
-        else:
-            body.append(ResetLaunchConfigurations(self.__configurations))
-        body.extend(self.__actions)
+        sets = [SetLaunchConfiguration(k, v) for k, v in self.__configurations.items()]
         if not self.__scoped:
-            return body
+            return [*sets, *self.__actions]
+        if self.__forwarding:
+            opening: list[LaunchDescriptionEntity] = [*sets]
+        else:
+            opening = [ResetEnvironment(), ResetLaunchConfigurations(self.__configurations)]
         return [
             PushLaunchConfigurations(),
             PushEnvironment(),
-            *body,
+            *opening,
+            *self.__actions,
             PopEnvironment(),
             PopLaunchConfigurations(),
         ]

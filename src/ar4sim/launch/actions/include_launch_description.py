@@ -30,13 +30,16 @@ if TYPE_CHECKING:
 class IncludeLaunchDescription(Action):
     """Visit the description `launch_description_source` loads, with `launch_arguments` set.
 
-    The included file runs in a scope of its own: the arguments given to it, and whatever it
-    sets, do not leak into the including file.
+    As in ROS 2 Jazzy, the included file runs in the including file's scope: the arguments
+    given to it, and whatever it sets, stay set after it. A `GroupAction` (scoped by default)
+    around the include keeps them in.
     """
 
     def __init__(
         self,
-        launch_description_source: LaunchDescriptionSource | LaunchDescription,
+        launch_description_source: LaunchDescriptionSource
+        | LaunchDescription
+        | SomeSubstitutionsType,
         *,
         launch_arguments: Iterable[tuple[SomeSubstitutionsType, SomeSubstitutionsType]]
         | None = None,
@@ -44,12 +47,18 @@ class IncludeLaunchDescription(Action):
     ) -> None:
         super().__init__(**kwargs)
         from ar4sim.launch.launch_description import LaunchDescription
+        from ar4sim.launch.launch_description_sources.any_launch_description_source import (
+            AnyLaunchDescriptionSource,
+        )
         from ar4sim.launch.launch_description_sources.launch_description_source import (
             LaunchDescriptionSource,
         )
 
         if isinstance(launch_description_source, LaunchDescription):
             launch_description_source = LaunchDescriptionSource(launch_description_source)
+        elif not isinstance(launch_description_source, LaunchDescriptionSource):
+            # A path (text or substitutions): the file's extension picks the loader.
+            launch_description_source = AnyLaunchDescriptionSource(launch_description_source)
         self.__source = launch_description_source
         self.__arguments = [
             (normalize_to_list_of_substitutions(k), normalize_to_list_of_substitutions(v))
@@ -92,53 +101,68 @@ class IncludeLaunchDescription(Action):
         )
         return f"IncludeLaunchDescription({self.__source.describe()}, launch_arguments={{{args}}})"
 
-    def describe_sub_entities(self) -> list[LaunchDescriptionEntity]:
+    def get_sub_entities(self) -> list[LaunchDescriptionEntity]:
         """Return the included description when it loads without a context, else nothing."""
         loaded = self.__source.try_get_launch_description_without_context()
         return [loaded] if loaded is not None else []
 
+    def _try_get_arguments_names_without_context(self) -> list[str] | None:
+        """Return the names of the arguments this include passes, if known without a context."""
+        from ar4sim.launch.launch_context import LaunchContext
+
+        try:
+            context = LaunchContext()
+            return [perform_substitutions(context, name) for name, _ in self.__arguments]
+        except Exception:
+            return None
+
     def execute(self, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
-        """Load the description; return it between a scope's push and pop."""
-        from ar4sim.launch.actions.pop_launch_configurations import PopLaunchConfigurations
-        from ar4sim.launch.actions.pop_launch_file_locals import PopLocals
-        from ar4sim.launch.actions.push_launch_configurations import PushLaunchConfigurations
-        from ar4sim.launch.actions.push_launch_file_locals import PushLocals
+        """Load the description; return the arguments' settings, then the description.
+
+        As in ROS 2, the include opens no scope: the arguments it sets stay set after it (put
+        it in a `GroupAction`, scoped by default, to keep them in). The arguments are set by
+        `SetLaunchConfiguration` actions visited in order, so a value may use an earlier one.
+        """
         from ar4sim.launch.actions.set_launch_configuration import SetLaunchConfiguration
 
-        # Argument values are evaluated in the including scope, before the included one opens.
-        evaluated = [
-            (perform_substitutions(context, k), perform_substitutions(context, v))
-            for k, v in self.__arguments
-        ]
         description = self.__source.get_launch_description(context)
+        names = [perform_substitutions(context, name) for name, _ in self.__arguments]
+        self.__check_required_arguments(description, names)
         location = self.__source.location
-        set_locals = _SetLaunchFileLocals(location) if location else None
+        _set_launch_file_locals(context, location)
         if context.runtime is not None:
-            context.runtime.logger.debug(f"including {location or 'a launch description'}")
-        return [
-            PushLaunchConfigurations(),
-            PushLocals(),
-            *([set_locals] if set_locals else []),
-            *(SetLaunchConfiguration(k, v) for k, v in evaluated),
-            description,
-            PopLocals(),
-            PopLaunchConfigurations(),
-        ]
+            shown = location if self.__source.has_file else "a launch description"
+            context.runtime.logger.debug(f"including {shown}")
+        return [*(SetLaunchConfiguration(k, v) for k, v in self.__arguments), description]
+
+    def __check_required_arguments(self, description: LaunchDescription, given: list[str]) -> None:
+        """Raise when the description requires an argument nobody on the way passes.
+
+        As in ROS 2, a value set in the including file does not count: a required argument
+        must be passed by this include, or by an include nested between it and the declaration.
+        """
+        from ar4sim.launch.errors import InvalidLaunchArgumentError
+
+        declared = description.get_launch_arguments_with_include_launch_description_actions()
+        for argument, includes in declared:
+            if argument.conditionally_included or argument.default_value is not None:
+                continue
+            names = list(given)
+            for include in includes or []:
+                names.extend(include._try_get_arguments_names_without_context() or [])
+            if argument.name not in names:
+                raise InvalidLaunchArgumentError(
+                    f"Included launch description missing required argument '{argument.name}' "
+                    f"(description: '{argument.description}'), given: [{', '.join(names)}]"
+                    f"; pass it in launch_arguments of {self.describe()}"
+                )
 
 
-class _SetLaunchFileLocals(Action):
+def _set_launch_file_locals(context: LaunchContext, location: str) -> None:
     """Record the file being visited, for ThisLaunchFile and ThisLaunchFileDir."""
-
-    def __init__(self, path: str) -> None:
-        super().__init__()
-        self.__path = os.path.abspath(path)
-
-    def execute(self, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
-        """Set the file's path and folder in the context locals."""
-        context.extend_locals(
-            {
-                "current_launch_file_path": self.__path,
-                "current_launch_file_directory": os.path.dirname(self.__path),
-            }
-        )
-        return None
+    path = os.path.abspath(location)
+    # A location that is no file ('<script>') stands for its own folder, as in ROS 2.
+    folder = os.path.dirname(path) if os.path.exists(path) else location
+    context.extend_locals(
+        {"current_launch_file_path": path, "current_launch_file_directory": folder}
+    )

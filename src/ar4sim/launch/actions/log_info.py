@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+    from ar4sim.launch.substitution import Substitution
 
 
 @expose_action("log")
@@ -34,6 +35,11 @@ class LogInfo(Action):
         return cls(
             msg=parser.required_text(entity, "message"), condition=parser.parse_condition(entity)
         )
+
+    @property
+    def msg(self) -> list[Substitution]:
+        """Return the message, as substitutions."""
+        return self.__msg
 
     def describe(self) -> str:
         """Return `LogInfo(msg)`."""

@@ -22,7 +22,7 @@ if TYPE_CHECKING:
 
 @expose_action("shutdown")
 class Shutdown(Action):
-    """Emit the Shutdown event with `reason`; the launch then ends with a non-zero code."""
+    """Emit the Shutdown event with `reason`; the launch ends (with code 0, as in ROS 2)."""
 
     def __init__(self, *, reason: SomeSubstitutionsType | None = None, **kwargs: Any) -> None:
         super().__init__(**kwargs)

@@ -4,18 +4,16 @@ from __future__ import annotations
 
 import asyncio
 from collections.abc import Iterable, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from ar4sim.launch.action import Action
 from ar4sim.launch.errors import LaunchError
 from ar4sim.launch.event import Event
 from ar4sim.launch.event_handler import EventHandler
 from ar4sim.launch.frontend.expose import expose_action
-from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
-    describe_substitutions,
-    normalize_to_list_of_substitutions,
-)
+from ar4sim.launch.utilities.normalize_to_list_of_substitutions import describe_substitutions
 from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
+from ar4sim.launch.utilities.type_utils import normalize_typed_substitution
 
 if TYPE_CHECKING:
     from ar4sim.launch.frontend.entity import Entity
@@ -23,6 +21,8 @@ if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+    from ar4sim.launch.substitution import Substitution
+    from ar4sim.launch.utilities.type_utils import NormalizedValueType
 
 
 class TimerEvent(Event):
@@ -47,8 +47,15 @@ class TimerAction(Action):
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
-        self.__period = normalize_to_list_of_substitutions(
-            str(period) if isinstance(period, int | float) else period
+        if isinstance(period, bool) or not isinstance(period, int | float | str | Iterable):
+            raise TypeError(
+                f"TimerAction period must be seconds (a number) or substitutions, got {period!r}"
+            )
+        if isinstance(period, str):
+            period = _seconds(period)
+        # A number stays a float; substitutions are evaluated (to a float) when executed.
+        self.__period = normalize_typed_substitution(
+            float(period) if isinstance(period, int | float) else period, float
         )
         self.__actions = list(actions)
         self.__cancel_on_shutdown = cancel_on_shutdown
@@ -58,11 +65,17 @@ class TimerAction(Action):
     @classmethod
     def parse(cls, entity: Entity, parser: Parser) -> TimerAction:
         """Build from `<timer period=>` with nested actions."""
+        period = entity.get_attr("period", data_type=float, can_be_str=True)
         return cls(
-            period=parser.required_text(entity, "period"),
+            period=parser.parse_if_substitutions(period),
             actions=[parser.parse_action(child) for child in entity.children],
             condition=parser.parse_condition(entity),
         )
+
+    @property
+    def period(self) -> NormalizedValueType:
+        """Return the period: seconds as a float, or substitutions that evaluate to them."""
+        return self.__period
 
     @property
     def actions(self) -> list[LaunchDescriptionEntity]:
@@ -71,13 +84,18 @@ class TimerAction(Action):
 
     def describe(self) -> str:
         """Return `TimerAction(period=…)`."""
-        return f"TimerAction(period={describe_substitutions(self.__period)})"
+        return f"TimerAction(period={self.__describe_period()})"
+
+    def __describe_period(self) -> str:
+        if isinstance(self.__period, float):
+            return f"'{self.__period}'"  # shown as the text it would be in markup
+        return describe_substitutions(self.__period)  # type: ignore[arg-type]
 
     def describe_conditional_sub_entities(
         self,
     ) -> list[tuple[str, Sequence[LaunchDescriptionEntity]]]:
         """Return the delayed actions."""
-        return [(f"after {describe_substitutions(self.__period)} s", self.__actions)]
+        return [(f"after {self.__describe_period()} s", self.__actions)]
 
     def cancel(self) -> None:
         """Stop the timer before it fires; its actions are not visited."""
@@ -92,11 +110,12 @@ class TimerAction(Action):
 
     def execute(self, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
         """Start the timer; its event later visits the actions."""
-        text = perform_substitutions(context, self.__period)
-        try:
-            period_s = float(text)
-        except ValueError:
-            raise LaunchError(f"TimerAction period must be seconds, got '{text}'") from None
+        if isinstance(self.__period, float):
+            period_s = self.__period
+        else:
+            # Not a number, so substitutions (normalize_typed_substitution made them a list).
+            subs = cast("list[Substitution]", self.__period)
+            period_s = _seconds(perform_substitutions(context, subs))
         if period_s < 0:
             raise LaunchError(f"TimerAction period must be >= 0 s, got {period_s}")
         loop = asyncio.get_running_loop()
@@ -113,10 +132,19 @@ class TimerAction(Action):
 
         async def fire() -> None:
             await asyncio.sleep(period_s)
-            if not context.is_shutdown:
+            # A timer that a shutdown does not cancel still fires after it (as in ROS 2).
+            if not (self.__cancel_on_shutdown and context.is_shutdown):
                 context.emit_event_sync(TimerEvent(self))
             if self.__future is not None and not self.__future.done():
                 self.__future.set_result(None)
 
         self.__task = loop.create_task(fire())
         return None
+
+
+def _seconds(text: str) -> float:
+    """Return `text` as seconds; raise naming it when it is no number."""
+    try:
+        return float(text)
+    except ValueError:
+        raise LaunchError(f"TimerAction period must be seconds, got '{text}'") from None

@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+    from ar4sim.launch.substitution import Substitution
 
 
 @expose_action("unset_env")
@@ -32,6 +33,11 @@ class UnsetEnvironmentVariable(Action):
     def parse(cls, entity: Entity, parser: Parser) -> UnsetEnvironmentVariable:
         """Build from `<unset_env name=>`."""
         return cls(parser.required_text(entity, "name"), condition=parser.parse_condition(entity))
+
+    @property
+    def name(self) -> list[Substitution]:
+        """Return the variable's name, as substitutions."""
+        return self.__name
 
     def describe(self) -> str:
         """Return `UnsetEnvironmentVariable(name)`."""

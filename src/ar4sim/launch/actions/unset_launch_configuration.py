@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+    from ar4sim.launch.substitution import Substitution
 
 
 class UnsetLaunchConfiguration(Action):
@@ -23,6 +24,11 @@ class UnsetLaunchConfiguration(Action):
     def __init__(self, name: SomeSubstitutionsType, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.__name = normalize_to_list_of_substitutions(name)
+
+    @property
+    def name(self) -> list[Substitution]:
+        """Return the configuration's name, as substitutions."""
+        return self.__name
 
     def describe(self) -> str:
         """Return `UnsetLaunchConfiguration(name)`."""

@@ -5,29 +5,17 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from ar4sim.launch.condition import Condition
-from ar4sim.launch.errors import InvalidConditionExpressionError
+from ar4sim.launch.conditions.evaluate_condition_expression_impl import (
+    evaluate_condition_expression,
+)
 from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
     describe_substitutions,
     normalize_to_list_of_substitutions,
 )
-from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
-from ar4sim.launch.utilities.truth import parse_truth
 
 if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
-    from ar4sim.launch.substitution import Substitution
-
-
-def evaluate_condition_expression(
-    context: LaunchContext, expression: list[Substitution], what: str
-) -> bool:
-    """Return the boolean the evaluated `expression` spells; raise for any other word."""
-    text = perform_substitutions(context, expression)
-    try:
-        return parse_truth(text, what)
-    except ValueError as exc:
-        raise InvalidConditionExpressionError(str(exc)) from exc
 
 
 class IfCondition(Condition):

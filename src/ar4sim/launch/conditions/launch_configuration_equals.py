@@ -1,7 +1,11 @@
-"""A condition that holds when a launch configuration has a given text (or is unset, for None)."""
+"""A condition that holds when a launch configuration has a given text (or is unset, for None).
+
+Deprecated in ROS 2 in favour of `IfCondition(EqualsSubstitution(...))`; constructing one warns.
+"""
 
 from __future__ import annotations
 
+import warnings
 from typing import TYPE_CHECKING
 
 from ar4sim.launch.condition import Condition
@@ -14,6 +18,12 @@ from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
 if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+
+DEPRECATION = (
+    "LaunchConfigurationEquals and LaunchConfigurationNotEquals are deprecated (as in ROS 2); "
+    "use IfCondition(EqualsSubstitution(LaunchConfiguration('name'), 'value')) or "
+    "NotEqualsSubstitution instead"
+)
 
 
 class LaunchConfigurationEquals(Condition):
@@ -28,6 +38,7 @@ class LaunchConfigurationEquals(Condition):
         expected_value: SomeSubstitutionsType | None,
     ) -> None:
         super().__init__()
+        warnings.warn(DEPRECATION, UserWarning, stacklevel=2)
         self._name = launch_configuration_name
         self._expected = (
             None if expected_value is None else normalize_to_list_of_substitutions(expected_value)
@@ -36,7 +47,7 @@ class LaunchConfigurationEquals(Condition):
     def describe(self) -> str:
         """Return `LaunchConfigurationEquals(name, value)`."""
         expected = "None" if self._expected is None else describe_substitutions(self._expected)
-        return f"LaunchConfigurationEquals({self._name!r}, {expected})"
+        return f"{type(self).__name__}({self._name!r}, {expected})"
 
     def evaluate(self, context: LaunchContext) -> bool:
         """Return whether the configuration has the expected text."""

@@ -5,7 +5,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from ar4sim.launch.condition import Condition
-from ar4sim.launch.conditions.if_condition import evaluate_condition_expression
+from ar4sim.launch.conditions.evaluate_condition_expression_impl import (
+    evaluate_condition_expression,
+)
 from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
     describe_substitutions,
     normalize_to_list_of_substitutions,

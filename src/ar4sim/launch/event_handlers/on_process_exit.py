@@ -2,38 +2,26 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 from ar4sim.launch.event_handlers.on_action_event_base import OnActionEventBase, TargetAction
-from ar4sim.launch.event_handlers.responses import Response, describe_response, respond
 from ar4sim.launch.events.process_events import ProcessExited
-
-if TYPE_CHECKING:
-    from ar4sim.launch.event import Event
-    from ar4sim.launch.launch_context import LaunchContext
-    from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
 
 
 class OnProcessExit(OnActionEventBase):
-    """On `ProcessExited` of `target_action` (any if None) visit `on_exit`, or call it."""
+    """On `ProcessExited` of `target_action` (any if None) visit `on_exit`, or call it.
 
-    def __init__(
-        self, *, target_action: TargetAction = None, on_exit: Response, handle_once: bool = False
-    ) -> None:
+    `on_exit` is an action, a list of actions, or a function (event, context) -> entities.
+    """
+
+    def __init__(self, *, target_action: TargetAction = None, on_exit: Any, **kwargs: Any) -> None:
+        from ar4sim.launch.actions.execute_local import ExecuteLocal
+
         super().__init__(
-            event_type=ProcessExited, target_action=target_action, handle_once=handle_once
+            action_matcher=target_action,
+            on_event=on_exit,
+            target_event_cls=ProcessExited,
+            target_action_cls=ExecuteLocal,
+            **kwargs,
         )
         self.on_exit = on_exit
-
-    def describe(self) -> str:
-        """Return `OnProcessExit(target)`."""
-        return f"OnProcessExit({self._target_text()})"
-
-    def describe_entities(self) -> list[LaunchDescriptionEntity]:
-        """Return the fixed entities of the response, for introspection."""
-        return describe_response(self.on_exit)
-
-    def handle(self, event: Event, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
-        """Return the response's entities for `event`."""
-        super().handle(event, context)
-        return respond(self.on_exit, event, context)

@@ -3,22 +3,21 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ar4sim.launch.event_handlers.on_action_event_base import OnActionEventBase, TargetAction
-from ar4sim.launch.event_handlers.responses import Entities, respond
 from ar4sim.launch.events.process_events import ProcessIO
 
 if TYPE_CHECKING:
     from ar4sim.launch.event import Event
     from ar4sim.launch.launch_context import LaunchContext
-    from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
 
-IOCallback = Callable[[ProcessIO], "Entities | None"]
+IOCallback = Callable[[ProcessIO], Any]
+"""Called with the ProcessIO event; returns entities to visit, or None."""
 
 
 class OnProcessIO(OnActionEventBase):
-    """On `ProcessIO` of `target_action`, call `on_stdout` or `on_stderr` with the event."""
+    """On `ProcessIO` of `target_action`, call `on_stdin`, `on_stdout` or `on_stderr`."""
 
     def __init__(
         self,
@@ -27,22 +26,38 @@ class OnProcessIO(OnActionEventBase):
         on_stdin: IOCallback | None = None,
         on_stdout: IOCallback | None = None,
         on_stderr: IOCallback | None = None,
-        handle_once: bool = False,
+        **kwargs: Any,
     ) -> None:
-        super().__init__(event_type=ProcessIO, target_action=target_action, handle_once=handle_once)
+        from ar4sim.launch.actions.execute_local import ExecuteLocal
+
+        for label, callback in (
+            ("on_stdin", on_stdin),
+            ("on_stdout", on_stdout),
+            ("on_stderr", on_stderr),
+        ):
+            if callback is not None and not callable(callback):
+                raise TypeError(
+                    f"OnProcessIO's {label} must be a function taking the ProcessIO event, "
+                    f"got {type(callback).__name__}"
+                )
         self.on_stdin = on_stdin
         self.on_stdout = on_stdout
         self.on_stderr = on_stderr
 
-    def describe(self) -> str:
-        """Return `OnProcessIO(target)`."""
-        return f"OnProcessIO({self._target_text()})"
-
-    def handle(self, event: Event, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
-        """Call the stream's function; return the entities it gives."""
-        super().handle(event, context)
-        assert isinstance(event, ProcessIO)
-        callback = self.on_stdout if event.from_stdout else self.on_stderr
-        if callback is None:
+        def dispatch(event: Event, context: LaunchContext) -> Any:
+            assert isinstance(event, ProcessIO)
+            if event.from_stdout and on_stdout is not None:
+                return on_stdout(event)
+            if event.from_stderr and on_stderr is not None:
+                return on_stderr(event)
+            if event.from_stdin and on_stdin is not None:
+                return on_stdin(event)
             return None
-        return respond(callback(event), event, context)
+
+        super().__init__(
+            action_matcher=target_action,
+            on_event=dispatch,
+            target_event_cls=ProcessIO,
+            target_action_cls=ExecuteLocal,
+            **kwargs,
+        )

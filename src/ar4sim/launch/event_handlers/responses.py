@@ -3,30 +3,38 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
-
-if TYPE_CHECKING:
-    from ar4sim.launch.event import Event
-    from ar4sim.launch.launch_context import LaunchContext
 
 Entities = LaunchDescriptionEntity | Iterable[LaunchDescriptionEntity]
 Response = Entities | Callable[[Any, Any], Any] | None
 """Entities, or a function (event, context) -> entities | None."""
 
 
-def respond(
-    response: Response, event: Event, context: LaunchContext
-) -> list[LaunchDescriptionEntity]:
-    """Return the entities `response` yields for `event`, calling it if it is a function."""
-    if response is None:
+def as_entities(value: Any) -> list[LaunchDescriptionEntity]:
+    """Return what an event handler gave back (None, one entity, or several) as a list.
+
+    Raise TypeError naming the offending item when something else came back, so that a launch
+    file's mistake is reported where it happened rather than deep in the launch service.
+    """
+    if value is None:
         return []
-    if isinstance(response, LaunchDescriptionEntity):
-        return [response]
-    if callable(response):
-        return respond(response(event, context), event, context)
-    return list(response)
+    if isinstance(value, LaunchDescriptionEntity):
+        return [value]
+    if isinstance(value, Iterable) and not isinstance(value, str | bytes):
+        items = list(value)
+        for item in items:
+            if not isinstance(item, LaunchDescriptionEntity):
+                raise TypeError(
+                    "an event handler must return None, a LaunchDescriptionEntity or an iterable "
+                    f"of them; one item was {type(item).__name__}"
+                )
+        return items
+    raise TypeError(
+        "an event handler must return None, a LaunchDescriptionEntity or an iterable of them, "
+        f"got {type(value).__name__}"
+    )
 
 
 def describe_response(response: Response) -> list[LaunchDescriptionEntity]:

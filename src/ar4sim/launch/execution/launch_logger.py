@@ -52,6 +52,16 @@ class LaunchLogger:
                 self._screen.write(f"{shown}{text}\n")
                 self._screen.flush()
 
+    def write_line(self, text: str, *, screen: bool, log: bool) -> None:
+        """Write one already formatted line (a process's own output_format) as it is."""
+        with self._lock:
+            if log and self._file is not None:
+                self._file.write(f"{time.time():.7f} {text}\n")
+                self._file.flush()
+            if screen:
+                self._screen.write(f"{text}\n")
+                self._screen.flush()
+
     def close(self) -> None:
         """Close the log file; later lines go to the screen only."""
         with self._lock:

@@ -77,6 +77,10 @@ class LaunchRuntime:
         self._runners: list[Runner] = []
         self.scratch = ScratchDir()
         """Where this run's temporary files go (`tempfile`'s default while it runs)."""
+        self.stop_signal: int | None = None
+        """The signal (SIGINT, SIGTERM) the launch itself got, if any. ar4sim runs each process
+        in a session of its own, so a Ctrl-C in the terminal reaches the launch only, and the
+        launch must pass SIGINT on; ROS 2's children get the terminal's SIGINT directly."""
         self.stdout_router = ThreadRoutedStream(sys.stdout)
         self.stderr_router = ThreadRoutedStream(sys.stderr)
 

@@ -1,128 +1,113 @@
 """The front-end's view of one markup element: a tag, attributes, children and a location.
 
-XML and YAML files both become trees of `Entity`; a `parse(entity, parser)` classmethod reads
-what it needs, and every read is recorded so that whatever nobody read can be reported as an
-unknown attribute or tag, with the file and line it came from.
+XML and YAML files both become trees of `Entity` (`XmlEntity`, `YamlEntity`); a
+`parse(entity, parser)` classmethod reads what it needs, and every read is recorded so that
+whatever nobody read can be reported as an unknown attribute or tag, with its file and line.
+The API is ROS 2's (`type_name`, `parent`, `children`, `get_attr`,
+`assert_entity_completely_parsed`); `location`, `text`, `get_children` and `error` are
+ar4sim's additions for parse methods that report where a mistake is.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
-from ar4sim.launch.errors import InvalidFrontendLaunchFileError
-from ar4sim.launch.utilities.truth import parse_truth
+from ar4sim.launch.frontend.errors import MissingAttributeError, UnparsedContentError
+
+if TYPE_CHECKING:
+    from ar4sim.launch.errors import InvalidFrontendLaunchFileError
 
 
 class Entity:
-    """One element of a markup launch file: a tag, attributes, children, text and location."""
+    """One element of a markup launch file; the front-ends subclass it."""
 
-    def __init__(
-        self,
-        type_name: str,
-        *,
-        attributes: dict[str, Any],
-        location: str,
-        child_lists: dict[str, list[Entity]] | None = None,
-        children: list[Entity] | None = None,
-        text: str | None = None,
-        attribute_locations: dict[str, str] | None = None,
-    ) -> None:
-        self.type_name = type_name
-        self.location = location
-        self.text = text
-        self._attributes = attributes
-        self._attribute_locations = attribute_locations or {}
-        self._child_lists = child_lists or {}
-        self._children = children or []
-        self._asked: set[str] = set()
-        self._read_attributes: set[str] = set()
-        self._read_ids: set[int] = set()
+    #: Where the element starts: "file:line".
+    location: str = "<entity>"
+    #: The element's own text (XML), or None.
+    text: str | None = None
 
-    # -- attributes --------------------------------------------------------------------------
+    @property
+    def type_name(self) -> str:
+        """Return the element's tag."""
+        raise NotImplementedError()
+
+    @property
+    def parent(self) -> Entity | None:
+        """Return the enclosing element, or None for the root."""
+        raise NotImplementedError()
+
+    @property
+    def children(self) -> list[Entity]:
+        """Return the nested elements (XML children, YAML `children:` list)."""
+        raise NotImplementedError()
+
     def get_attr(
         self,
         name: str,
         *,
-        data_type: type | None = str,
+        data_type: Any = str,
         optional: bool = False,
+        can_be_str: bool = True,
     ) -> Any:
-        """Return attribute `name` converted to `data_type` (None: kept as written).
+        """Return attribute `name` as `data_type` (`List[Entity]`: the nested elements `name`).
 
-        A missing attribute returns None when `optional`, else raises naming the file and line.
+        `data_type=None` keeps the value as the markup gives it, read with YAML rules in XML.
+        A missing attribute is None when `optional`, else an AttributeError.
         """
-        self._asked.add(name)
-        if name not in self._attributes:
-            if optional:
-                return None
-            raise self.error(f"<{self.type_name}> needs the attribute '{name}'")
-        self._read_attributes.add(name)
-        value = self._attributes[name]
-        if data_type is None:
-            return value
-        return self._convert(name, value, data_type)
+        raise NotImplementedError()
 
-    def has_attr(self, name: str) -> bool:
-        """Return whether attribute `name` is present (counts as asked, not as read)."""
-        self._asked.add(name)
-        return name in self._attributes
+    def assert_entity_completely_parsed(self) -> None:
+        """Raise (a ValueError) naming the first attribute or nested element nobody read."""
+        raise NotImplementedError()
 
-    def _convert(self, name: str, value: Any, data_type: type) -> Any:
-        converters: dict[type, Callable[[Any], Any]] = {
-            str: lambda v: _as_text(v),
-            bool: lambda v: v if isinstance(v, bool) else parse_truth(str(v), name),
-            int: lambda v: int(v),
-            float: lambda v: float(v),
-        }
-        if data_type not in converters:
-            raise TypeError(f"unsupported attribute type {data_type!r}")
-        try:
-            return converters[data_type](value)
-        except (TypeError, ValueError) as exc:
-            raise self.error(
-                f"attribute '{name}' of <{self.type_name}> must be a {data_type.__name__}, "
-                f"got {value!r}"
-            ) from exc
-
-    # -- children ----------------------------------------------------------------------------
+    # -- ar4sim's helpers ----------------------------------------------------------------------
     def get_children(self, tag: str) -> list[Entity]:
-        """Return the child elements named `tag` (XML child elements, YAML list under `tag`)."""
-        self._asked.add(tag)
-        found = list(self._child_lists.get(tag, []))
-        self._read_ids.update(id(e) for e in found)
-        return found
+        """Return the nested elements named `tag` (empty when there are none)."""
+        found = self.get_attr(tag, data_type=list[Entity], optional=True)
+        return cast("list[Entity]", found or [])
 
-    @property
-    def children(self) -> list[Entity]:
-        """Return the nested actions of this element (XML children, YAML `children:` list)."""
-        self._read_ids.update(id(e) for e in self._children)
-        return list(self._children)
+    def raw_attr(self, name: str, *, optional: bool = False) -> Any:
+        """Return attribute `name` as the markup gives it: text in XML, the value in YAML."""
+        raise NotImplementedError()
 
     def error(self, message: str) -> InvalidFrontendLaunchFileError:
         """Return an error for this element that names its file and line."""
+        from ar4sim.launch.errors import InvalidFrontendLaunchFileError
+
         return InvalidFrontendLaunchFileError(f"{self.location}: {message}")
 
-    def assert_entity_completely_parsed(self) -> None:
-        """Raise naming the first attribute or child element that no parse read."""
-        valid = ", ".join(sorted(self._asked)) or "(none)"
-        for name in self._attributes:
-            if name not in self._read_attributes:
-                where = self._attribute_locations.get(name, self.location)
-                raise InvalidFrontendLaunchFileError(
-                    f"{where}: <{self.type_name}> has no attribute '{name}'; valid here: {valid}"
-                )
-        every = [*self._children, *(e for lst in self._child_lists.values() for e in lst)]
-        for child in every:
-            if id(child) not in self._read_ids:
-                raise InvalidFrontendLaunchFileError(
-                    f"{child.location}: <{child.type_name}> is not valid inside "
-                    f"<{self.type_name}>; valid here: {valid}"
-                )
 
+class ReadTracker:
+    """Records which attributes and nested elements of one element a parse has read."""
 
-def _as_text(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, list):
-        return ",".join(_as_text(v) for v in value)
-    return str(value)
+    def __init__(self, type_name: str, location: str) -> None:
+        self.type_name = type_name
+        self.location = location
+        self.asked: set[str] = set()
+        self.read_names: set[str] = set()
+        self.read_children: set[int] = set()
+
+    def missing(self, name: str, data_type: Any) -> MissingAttributeError:
+        """Return the error for a required attribute `name` that is absent."""
+        return MissingAttributeError(
+            f"{self.location}: <{self.type_name}> needs the attribute '{name}' "
+            f"(Attribute '{name}' of type '{data_type}' not found in Entity '{self.type_name}')"
+        )
+
+    def unread_attribute(self, name: str, where: str) -> UnparsedContentError:
+        """Return the error for attribute `name` that no parse read."""
+        return UnparsedContentError(
+            f"{where}: <{self.type_name}> has no attribute '{name}' (Unexpected attribute(s) "
+            f"found in `{self.type_name}`: {{'{name}'}}); valid here: {self.valid()}"
+        )
+
+    def unread_child(self, tag: str, where: str) -> UnparsedContentError:
+        """Return the error for a nested element `tag` that no parse read."""
+        return UnparsedContentError(
+            f"{where}: <{tag}> is not valid inside <{self.type_name}> (Unexpected nested "
+            f"tag(s) found in `{self.type_name}`: {{'{tag}'}}); valid here: {self.valid()}"
+        )
+
+    def valid(self) -> str:
+        """Return the names a parse asked for, which are the ones valid here."""
+        return ", ".join(sorted(self.asked)) or "(none)"

@@ -1,31 +1,150 @@
-"""Turn an Entity tree (from XML or YAML) into a LaunchDescription, one parse per tag."""
+"""The front-end Parser: loads a markup file into an Entity tree and builds actions from it.
+
+`Parser.load(file)` picks the front-end (XML, YAML) by the file's name and falls back to trying
+each; it returns the root entity and that front-end's parser, whose `parse_description` builds
+the LaunchDescription. ar4sim's XML and YAML parsers are built in; further ones, and launch
+extensions that expose more tags, come from the entry point groups ROS 2 uses
+(`launch.frontend.parser`, `launch.frontend.launch_extension`).
+"""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+import importlib.metadata as importlib_metadata
+import itertools
+import os
+import traceback
+import warnings
+from typing import IO, TYPE_CHECKING, Any, ClassVar
 
-from ar4sim.launch.errors import InvalidFrontendLaunchFileError
+from ar4sim.launch.errors import InvalidFrontendLaunchFileError, LaunchFileNotFoundError
 from ar4sim.launch.frontend.entity import Entity
-from ar4sim.launch.frontend.registry import FrontendRegistry, default_registry
-from ar4sim.launch.frontend.substitution_grammar import parse_substitution_text
+from ar4sim.launch.frontend.errors import UnknownEntityError, list_errors
+from ar4sim.launch.frontend.expose import instantiate_action
+from ar4sim.launch.frontend.parse_substitution import (
+    import_builtins,
+    parse_if_substitutions,
+    parse_substitution,
+    replace_escaped_characters,
+)
 
 if TYPE_CHECKING:
-    from ar4sim.launch.action import Action
     from ar4sim.launch.condition import Condition
     from ar4sim.launch.launch_description import LaunchDescription
+    from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
     from ar4sim.launch.substitution import Substitution
+
+__all__ = ["InvalidFrontendLaunchFileError", "Parser", "importlib_metadata"]
+
+
+def _entry_points(group: str) -> list[Any]:
+    """Return the entry points of `group` (older importlib.metadata answers with a dict)."""
+    found = importlib_metadata.entry_points()
+    if hasattr(found, "select"):
+        return list(found.select(group=group))
+    return list(found.get(group, []))
+
+
+def read_source(file: Any) -> tuple[str, str]:
+    """Return (text, name for errors) of a launch file given as a path or an open text file."""
+    if hasattr(file, "read"):
+        return file.read(), str(getattr(file, "name", "") or "<stream>")
+    with open(file, encoding="utf-8") as handle:
+        return handle.read(), os.fsdecode(file)
 
 
 class Parser:
-    """Builds actions from entities through the classes the registry maps their tags to."""
+    """Builds actions and substitutions from entities; subclasses know one markup language.
 
-    def __init__(self, registry: FrontendRegistry | None = None) -> None:
-        self.registry = registry or default_registry()
+    A subclass implements `load` and `get_file_extensions`; the rest is shared.
+    """
 
-    def parse_substitution(self, value: str, location: str = "<text>") -> list[Substitution]:
+    extensions_loaded: ClassVar[bool] = False
+    frontend_parsers: ClassVar[dict[str, type[Parser]] | None] = None
+
+    # -- extensions ----------------------------------------------------------------------------
+    @classmethod
+    def load_launch_extensions(cls) -> None:
+        """Import ar4sim's tags and each installed launch extension (once); warn on failures."""
+        import_builtins()
+        if Parser.extensions_loaded:
+            return
+        for entry_point in _entry_points("launch.frontend.launch_extension"):
+            try:
+                entry_point.load()
+            except Exception:
+                warnings.warn(
+                    f"Failed to load the launch extension: {entry_point.name}\n"
+                    f"{traceback.format_exc()}",
+                    stacklevel=1,  # recorded against this module, as ROS 2's is
+                )
+        Parser.extensions_loaded = True
+
+    @classmethod
+    def load_parser_implementations(cls) -> None:
+        """Find the front-ends: ar4sim's XML and YAML, then installed ones; warn on failures."""
+        if Parser.frontend_parsers is not None:
+            return
+        from ar4sim.launch.frontend.xml_loader import XmlParser
+        from ar4sim.launch.frontend.yaml_loader import YamlParser
+
+        parsers: dict[str, type[Parser]] = {}
+        for entry_point in _entry_points("launch.frontend.parser"):
+            try:
+                parsers[entry_point.name] = entry_point.load()
+            except Exception:
+                warnings.warn(
+                    f"Failed to load the parser extension: {entry_point.name}\n"
+                    f"{traceback.format_exc()}",
+                    stacklevel=1,  # recorded against this module, as ROS 2's is
+                )
+        # ar4sim answers XML and YAML itself, whatever else is installed under those names.
+        parsers.update(xml=XmlParser, yaml=YamlParser)
+        Parser.frontend_parsers = dict(sorted(parsers.items()))
+
+    @classmethod
+    def _parsers(cls) -> dict[str, type[Parser]]:
+        cls.load_parser_implementations()
+        assert Parser.frontend_parsers is not None
+        return Parser.frontend_parsers
+
+    # -- building ------------------------------------------------------------------------------
+    def parse_action(self, entity: Entity) -> LaunchDescriptionEntity:
+        """Build the action for `entity`; raise on an unknown tag or an attribute nobody read."""
+        self.load_launch_extensions()
+        action = instantiate_action(entity, self)
+        location = getattr(entity, "location", None)
+        if location is not None and hasattr(action, "source_location"):
+            action.source_location = location
+        return action
+
+    def parse_substitution(self, value: str, location: str | None = None) -> list[Substitution]:
         """Return the substitutions in `value` (`$(var x)/y` and so on)."""
-        return parse_substitution_text(value, self.registry, location)
+        return parse_substitution(value, location)
 
+    def parse_if_substitutions(self, value: Any) -> Any:
+        """Return `value` with its text parsed into substitutions where it holds any."""
+        return parse_if_substitutions(value)
+
+    def escape_characters(self, value: str) -> str:
+        """Return `value` with backslash escapes replaced by the characters they escape."""
+        return replace_escaped_characters(value)
+
+    def parse_description(self, entity: Entity) -> LaunchDescription:
+        """Build the LaunchDescription of a `<launch>` root element."""
+        from ar4sim.launch.launch_description import LaunchDescription
+
+        if entity.type_name != "launch":
+            raise UnknownEntityError(
+                f"{entity.location}: the root element must be <launch>, not "
+                f"<{entity.type_name}> (Expected 'launch' as root tag)"
+            )
+        entity.get_attr("version", optional=True)
+        deprecated = entity.get_attr("deprecated", optional=True)
+        actions = [self.parse_action(child) for child in entity.children]
+        entity.assert_entity_completely_parsed()
+        return LaunchDescription(actions, deprecated_reason=deprecated)
+
+    # -- ar4sim's helpers for parse methods ----------------------------------------------------
     def text(
         self, entity: Entity, name: str, *, optional: bool = False
     ) -> list[Substitution] | None:
@@ -42,16 +161,19 @@ class Parser:
         return result
 
     def value(self, entity: Entity, name: str, *, optional: bool = False) -> Any:
-        """Return a value attribute: text becomes substitutions, YAML lists and scalars stay."""
-        raw = entity.get_attr(name, data_type=None, optional=optional)
-        return self.parse_if_substitutions(raw, entity.location)
+        """Return a value attribute as written: text becomes substitutions, YAML values stay.
 
-    def parse_if_substitutions(self, raw: Any, location: str = "<text>") -> Any:
-        """Return `raw` with every string in it parsed into substitutions."""
+        Unlike `parse_if_substitutions`, every text (in lists too) becomes substitutions, so
+        that a parameter given as text keeps that text for the node to read.
+        """
+        raw = entity.raw_attr(name, optional=optional)
+        return self._substitutions_in(raw, entity.location)
+
+    def _substitutions_in(self, raw: Any, location: str) -> Any:
         if isinstance(raw, str):
             return self.parse_substitution(raw, location)
         if isinstance(raw, list):
-            return [self.parse_if_substitutions(item, location) for item in raw]
+            return [self._substitutions_in(item, location) for item in raw]
         return raw
 
     def parse_condition(self, entity: Entity) -> Condition | None:
@@ -69,26 +191,96 @@ class Parser:
             return UnlessCondition(unless_text)
         return None
 
-    def parse_action(self, entity: Entity) -> Action:
-        """Build the action for `entity`; raise on an unknown tag or an attribute nobody read."""
-        cls = self.registry.action_class(entity.type_name)
-        if cls is None:
-            known = ", ".join(sorted(self.registry.actions))
-            raise InvalidFrontendLaunchFileError(
-                f"{entity.location}: unknown tag <{entity.type_name}>; known tags: {known}"
+    # -- front-ends and file names -------------------------------------------------------------
+    @classmethod
+    def get_available_extensions(cls) -> list[str]:
+        """Return the names of the front-ends (`xml`, `yaml`, and any installed)."""
+        return list(cls._parsers())
+
+    @classmethod
+    def is_extension_valid(cls, extension: str) -> bool:
+        """Return whether a front-end is named `extension` (deprecated upstream, as here)."""
+        warnings.warn(
+            "Parser.is_extension_valid is deprecated, use Parser.is_filename_valid instead",
+            stacklevel=2,
+        )
+        return extension in cls._parsers()
+
+    @classmethod
+    def get_parser_from_extension(cls, extension: str) -> type[Parser]:
+        """Return the front-end named `extension` (deprecated upstream, as here)."""
+        warnings.warn(
+            "Parser.get_parser_from_extension is deprecated, "
+            "use Parser.get_parsers_from_filename instead",
+            stacklevel=2,
+        )
+        parsers = cls._parsers()
+        if extension not in parsers:
+            raise RuntimeError(
+                f"Not recognized frontend implementation '{extension}'; valid: {', '.join(parsers)}"
             )
-        action: Action = cls.parse(entity, self)  # type: ignore[attr-defined]
-        entity.assert_entity_completely_parsed()
-        action.source_location = entity.location
-        return action
+        return parsers[extension]
 
-    def parse_description(self, root: Entity) -> LaunchDescription:
-        """Build the LaunchDescription of a `<launch>` root element."""
-        from ar4sim.launch.launch_description import LaunchDescription
+    @classmethod
+    def may_parse(cls, filename: str) -> bool:
+        """Return whether `filename` ends in one of this front-end's extensions."""
+        return any(filename.endswith("." + ext) for ext in cls.get_file_extensions())
 
-        if root.type_name != "launch":
-            raise root.error(f"the root element must be <launch>, not <{root.type_name}>")
-        root.get_attr("version", optional=True)
-        entities = [self.parse_action(child) for child in root.children]
-        root.assert_entity_completely_parsed()
-        return LaunchDescription(entities)
+    @classmethod
+    def is_filename_valid(cls, filename: str) -> bool:
+        """Return whether any front-end may parse `filename`."""
+        return any(parser.may_parse(filename) for parser in cls._parsers().values())
+
+    @classmethod
+    def get_parsers_from_filename(cls, filename: str) -> list[type[Parser]]:
+        """Return the front-ends that may parse `filename`, by its extension."""
+        return [parser for parser in cls._parsers().values() if parser.may_parse(filename)]
+
+    @classmethod
+    def get_file_extensions_from_parsers(cls) -> set[str]:
+        """Return every file extension some front-end knows."""
+        return set(
+            itertools.chain.from_iterable(
+                parser.get_file_extensions() for parser in cls._parsers().values()
+            )
+        )
+
+    @classmethod
+    def get_file_extensions(cls) -> set[str]:
+        """Return the file extensions this front-end knows (none for the generic parser)."""
+        return set()
+
+    @classmethod
+    def load(cls, file: str | bytes | os.PathLike[str] | IO[str]) -> tuple[Entity, Parser]:
+        """Return (root entity, parser) for a markup launch file (a path or an open file).
+
+        The front-ends that know the file's extension are tried first, then the others; when
+        none can read it, the error lists what each one said.
+        """
+        parsers = cls._parsers()
+        if isinstance(file, (str, bytes, os.PathLike)):
+            path = os.fsdecode(file)
+            if not os.path.isfile(path):
+                raise LaunchFileNotFoundError(f"launch file not found: {path}")
+            with open(path, encoding="utf-8") as handle:
+                return cls._load_from(handle, parsers)
+        return cls._load_from(file, parsers)
+
+    @classmethod
+    def _load_from(cls, handle: IO[str], parsers: dict[str, type[Parser]]) -> tuple[Entity, Parser]:
+        filename = str(getattr(handle, "name", ""))
+        likely = cls.get_parsers_from_filename(filename)
+        order = likely + [parser for parser in parsers.values() if parser not in likely]
+        errors: list[Exception] = []
+        for implementation in order:
+            try:
+                return implementation.load(handle)
+            except Exception as exc:
+                errors.append(exc)
+                handle.seek(0)
+        extension = os.path.splitext(filename)[1][1:] if likely else ""
+        error = InvalidFrontendLaunchFileError(
+            f"{filename or '<stream>'}: no front-end can read it"
+            f"{f' as [{extension}]' if extension else ''}; they said:\n{list_errors(errors)}"
+        )
+        raise error from (errors[0] if errors else None)

@@ -8,10 +8,18 @@ from types import ModuleType
 from typing import TYPE_CHECKING
 
 from ar4sim.launch.compat_aliases import ros_launch_aliases
-from ar4sim.launch.errors import InvalidLaunchFileError, LaunchError
+from ar4sim.launch.errors import InvalidLaunchFileError, LaunchError, LaunchFileNotFoundError
 
 if TYPE_CHECKING:
     from ar4sim.launch.launch_description import LaunchDescription
+
+
+class InvalidPythonLaunchFileError(InvalidLaunchFileError):
+    """A Python file loaded, but is no launch file.
+
+    It has no generate_launch_description(), or that gave back something other than a
+    LaunchDescription.
+    """
 
 
 class LaunchFileRaisedError(InvalidLaunchFileError):
@@ -24,7 +32,7 @@ class LaunchFileRaisedError(InvalidLaunchFileError):
 
 def _check_file(path: str) -> None:
     if not os.path.isfile(path):
-        raise InvalidLaunchFileError(f"launch file not found: {path}")
+        raise LaunchFileNotFoundError(f"launch file not found: {path}")
 
 
 def load_python_launch_file_as_module(python_launch_file_path: str) -> ModuleType:
@@ -58,7 +66,10 @@ def get_launch_description_from_python_launch_file(
     module = load_python_launch_file_as_module(path)
     generate = getattr(module, "generate_launch_description", None)
     if not callable(generate):
-        raise InvalidLaunchFileError(f"{path}: defines no generate_launch_description() function")
+        raise InvalidPythonLaunchFileError(
+            f"launch file at '{path}' does not contain the required function "
+            "'generate_launch_description()'"
+        )
     with ros_launch_aliases():
         try:
             description = generate()
@@ -67,7 +78,7 @@ def get_launch_description_from_python_launch_file(
         except Exception as exc:
             raise LaunchFileRaisedError(path, "generate_launch_description()", exc) from exc
     if not isinstance(description, LaunchDescription):
-        raise InvalidLaunchFileError(
+        raise InvalidPythonLaunchFileError(
             f"{path}: generate_launch_description() returned {type(description).__name__}, "
             "not a LaunchDescription"
         )

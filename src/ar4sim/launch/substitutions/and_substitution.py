@@ -35,6 +35,16 @@ class AndSubstitution(Substitution):
             raise ValueError("$(and) takes exactly two operands")
         return cls(list(data[0]), list(data[1]))
 
+    @property
+    def left(self) -> list[Substitution]:
+        """Return the left operand, as substitutions."""
+        return self.__left
+
+    @property
+    def right(self) -> list[Substitution]:
+        """Return the right operand, as substitutions."""
+        return self.__right
+
     def describe(self) -> str:
         """Return `And(a, b)`."""
         left, right = describe_substitutions(self.__left), describe_substitutions(self.__right)

@@ -36,6 +36,11 @@ class AnonName(Substitution):
             raise ValueError("$(anon) takes exactly one name")
         return cls(list(data[0]))
 
+    @property
+    def name(self) -> list[Substitution]:
+        """Return the base name, as substitutions."""
+        return self.__name
+
     def describe(self) -> str:
         """Return `AnonName(name)`."""
         return f"AnonName({describe_substitutions(self.__name)})"

@@ -53,6 +53,11 @@ class Command(Substitution):
         """Return the command line, as substitutions."""
         return self.__command
 
+    @property
+    def on_stderr(self) -> list[Substitution]:
+        """Return what to do on stderr output ('fail', 'ignore', 'warn', 'capture')."""
+        return self.__on_stderr
+
     def describe(self) -> str:
         """Return `Command(...)` without running anything."""
         return f"Command({describe_substitutions(self.__command)})"
@@ -83,25 +88,31 @@ class Command(Substitution):
             )
         except FileNotFoundError as exc:
             raise SubstitutionFailure(
-                f"command not found: {argv[0]!r} (command line: {line})"
+                f"file not found: command not found: {argv[0]!r} (command line: {line})"
             ) from exc
         except subprocess.TimeoutExpired as exc:
             raise SubstitutionFailure(
                 f"command ran longer than {TIMEOUT_S:g} s and was stopped: {line}"
             ) from exc
+        # The first words of these messages are those of ROS 2, which launch files may match.
         if done.returncode != 0:
             raise SubstitutionFailure(
-                f"command failed with exit code {done.returncode}: {line}\n"
-                f"its stderr:\n{done.stderr.rstrip() or '(empty)'}"
+                f"executed command failed. Command: {line} (exit code {done.returncode})\n"
+                f"Captured stderr output: {done.stderr.rstrip() or '(empty)'}"
             )
         if done.stderr:
             if on_stderr == "fail":
                 raise SubstitutionFailure(
-                    f"command wrote to stderr (on_stderr='fail'): {line}\n"
-                    f"its stderr:\n{done.stderr.rstrip()}"
+                    f"executed command showed stderr output. Command: {line}\n"
+                    f"Captured stderr output:\n{done.stderr.rstrip()}\n"
+                    "(it wrote to stderr; pass on_stderr='ignore', 'warn' or 'capture' "
+                    "to accept that)"
                 )
             if on_stderr == "warn" and context.runtime is not None:
-                context.runtime.logger.warning(f"command '{line}' wrote to stderr:\n{done.stderr}")
+                context.runtime.logger.warning(
+                    f"executed command showed stderr output. Command: {line}\n"
+                    f"Captured stderr output:\n{done.stderr}"
+                )
             if on_stderr == "capture":
                 return done.stdout + done.stderr
         return done.stdout

@@ -42,6 +42,16 @@ class EnvironmentVariable(Substitution):
             raise ValueError("$(env) takes a name and an optional default")
         return cls(list(data[0]), default_value=list(data[1]) if len(data) == 2 else None)
 
+    @property
+    def name(self) -> list[Substitution]:
+        """Return the variable name, as substitutions."""
+        return self.__name
+
+    @property
+    def default_value(self) -> list[Substitution] | None:
+        """Return the default, as substitutions, or None when there is none."""
+        return self.__default
+
     def describe(self) -> str:
         """Return `EnvVar(name)`."""
         return f"EnvVar({describe_substitutions(self.__name)})"
@@ -54,5 +64,6 @@ class EnvironmentVariable(Substitution):
         if self.__default is not None:
             return perform_substitutions(context, self.__default)
         raise SubstitutionFailure(
-            f"environment variable '{name}' is not set (give a default: $(env {name} DEFAULT))"
+            f"environment variable '{name}' does not exist "
+            f"(give a default: $(env {name} DEFAULT), or default_value=...)"
         )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ar4sim.launch.frontend.expose import expose_substitution
 from ar4sim.launch.substitution import Substitution
@@ -17,28 +17,54 @@ from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
 
 if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
-    from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+
+_TRUE, _FALSE = ("true", "1"), ("false", "0")
 
 
-def _meaning(text: str) -> object:
-    word = text.strip().lower()
-    if word in ("true", "false"):
-        return word == "true"
+def _operand(value: Any) -> list[Substitution]:
+    """Return an operand as substitutions: None is '', a bool 'true'/'false', a number its text."""
+    if value is None:
+        return normalize_to_list_of_substitutions("")
+    if isinstance(value, bool):
+        return normalize_to_list_of_substitutions(to_text(value))
+    if isinstance(value, (int, float)):
+        return normalize_to_list_of_substitutions(str(value))
+    return normalize_to_list_of_substitutions(value)
+
+
+def _as_float(text: str) -> float | None:
     try:
-        number = float(text)
+        return float(text)
     except ValueError:
-        return text
-    return number if not math.isnan(number) else text
+        return None
+
+
+def texts_mean_the_same(left: str, right: str) -> bool:
+    """Compare as booleans when both are boolean words, as numbers when both are numbers.
+
+    Numbers compare with a relative tolerance (10 equals 10 + 1e-10); nan equals nothing.
+    Anything else compares as text.
+    """
+    words = _TRUE + _FALSE
+    if left.lower() in words and right.lower() in words:
+        return (left.lower() in _TRUE) == (right.lower() in _TRUE)
+    left_number, right_number = _as_float(left), _as_float(right)
+    if left_number is not None and right_number is not None:
+        return math.isclose(left_number, right_number)
+    return left == right
 
 
 @expose_substitution("equals")
 class EqualsSubstitution(Substitution):
-    """Compare the evaluated sides as booleans, numbers or else text ('1.0' equals '1')."""
+    """Compare the evaluated sides as booleans, numbers or else text ('1.0' equals '1').
 
-    def __init__(self, left: SomeSubstitutionsType, right: SomeSubstitutionsType) -> None:
+    Either side may also be None (as ''), a bool or a number, as well as text or substitutions.
+    """
+
+    def __init__(self, left: Any, right: Any) -> None:
         super().__init__()
-        self.__left = normalize_to_list_of_substitutions(left)
-        self.__right = normalize_to_list_of_substitutions(right)
+        self.__left = _operand(left)
+        self.__right = _operand(right)
 
     @classmethod
     def parse(cls, data: Sequence[Sequence[Substitution]]) -> EqualsSubstitution:
@@ -47,15 +73,27 @@ class EqualsSubstitution(Substitution):
             raise ValueError("$(equals) takes exactly two operands")
         return cls(list(data[0]), list(data[1]))
 
+    @property
+    def left(self) -> list[Substitution]:
+        """Return the left side, as substitutions."""
+        return self.__left
+
+    @property
+    def right(self) -> list[Substitution]:
+        """Return the right side, as substitutions."""
+        return self.__right
+
     def describe(self) -> str:
         """Return `Equals(a, b)`."""
         left, right = describe_substitutions(self.__left), describe_substitutions(self.__right)
         return f"Equals({left}, {right})"
 
+    def compare(self, context: LaunchContext) -> bool:
+        """Return whether both sides, evaluated, mean the same value."""
+        left = perform_substitutions(context, self.__left)
+        right = perform_substitutions(context, self.__right)
+        return texts_mean_the_same(left, right)
+
     def perform(self, context: LaunchContext) -> str:
         """Return 'true' or 'false'."""
-        left = _meaning(perform_substitutions(context, self.__left))
-        right = _meaning(perform_substitutions(context, self.__right))
-        if isinstance(left, bool) != isinstance(right, bool):
-            return to_text(False)
-        return to_text(left == right)
+        return to_text(self.compare(context))

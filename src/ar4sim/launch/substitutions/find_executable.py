@@ -41,6 +41,11 @@ class FindExecutable(Substitution):
             raise ValueError("$(find-exec) takes exactly one name")
         return cls(name=list(data[0]))
 
+    @property
+    def name(self) -> list[Substitution]:
+        """Return the executable name, as substitutions."""
+        return self.__name
+
     def describe(self) -> str:
         """Return `FindExec(name)`."""
         return f"FindExec({describe_substitutions(self.__name)})"

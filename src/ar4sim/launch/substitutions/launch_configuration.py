@@ -45,6 +45,11 @@ class LaunchConfiguration(Substitution):
         """Return the name, as substitutions."""
         return self.__name
 
+    @property
+    def default(self) -> list[Substitution] | None:
+        """Return the default, as substitutions, or None when there is none."""
+        return self.__default
+
     def describe(self) -> str:
         """Return `LaunchConfig('name')`."""
         return f"LaunchConfig({describe_substitutions(self.__name)})"

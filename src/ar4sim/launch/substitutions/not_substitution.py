@@ -34,6 +34,11 @@ class NotSubstitution(Substitution):
             raise ValueError("$(not) takes exactly one operand")
         return cls(list(data[0]))
 
+    @property
+    def value(self) -> list[Substitution]:
+        """Return the operand, as substitutions."""
+        return self.__value
+
     def describe(self) -> str:
         """Return `Not(value)`."""
         return f"Not({describe_substitutions(self.__value)})"

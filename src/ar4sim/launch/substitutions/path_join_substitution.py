@@ -11,7 +11,6 @@ from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
     describe_substitutions,
     normalize_to_list_of_substitutions,
 )
-from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
 
 if TYPE_CHECKING:
     from ar4sim.launch.launch_context import LaunchContext
@@ -40,5 +39,7 @@ class PathJoinSubstitution(Substitution):
 
     def perform(self, context: LaunchContext) -> str:
         """Return the joined path."""
-        parts = [perform_substitutions(context, seg) for seg in self.__segments]
+        # Each part is performed directly, as ROS 2 does, so a path of plain text joins even
+        # without a context (`perform(None)`).
+        parts = ["".join(sub.perform(context) for sub in seg) for seg in self.__segments]
         return os.path.join(*parts) if parts else ""

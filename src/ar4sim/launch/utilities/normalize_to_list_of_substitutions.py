@@ -1,4 +1,4 @@
-"""Turn text, a substitution, or a mix of both into a list of substitutions."""
+"""Turn text, a substitution, or a sequence of both into a list of substitutions."""
 
 from __future__ import annotations
 
@@ -10,23 +10,33 @@ from ar4sim.launch.substitution import Substitution
 def normalize_to_list_of_substitutions(
     subs: str | Substitution | Iterable[str | Substitution],
 ) -> list[Substitution]:
-    """Return `subs` as a list of substitutions; plain strings become TextSubstitution."""
+    """Return `subs` as a list of substitutions; plain strings become TextSubstitution.
+
+    A sequence holds text and substitutions only, as in ROS 2: a nested list is refused, since
+    it would be ambiguous whether its parts join into one value or stay apart.
+    """
     from ar4sim.launch.substitutions.text_substitution import TextSubstitution
 
     if isinstance(subs, str):
         return [TextSubstitution(text=subs)]
     if isinstance(subs, Substitution):
         return [subs]
+    if not isinstance(subs, Iterable):
+        raise TypeError(
+            f"expected text, a Substitution or a sequence of them, "
+            f"got {type(subs).__name__}: {subs!r}"
+        )
     result: list[Substitution] = []
     for item in subs:
         if isinstance(item, str):
             result.append(TextSubstitution(text=item))
         elif isinstance(item, Substitution):
             result.append(item)
-        elif isinstance(item, Iterable):
-            result.extend(normalize_to_list_of_substitutions(item))
         else:
-            raise TypeError(f"expected text or a Substitution, got {type(item).__name__}: {item!r}")
+            raise TypeError(
+                f"expected each item to be text or a Substitution, "
+                f"got {type(item).__name__}: {item!r}"
+            )
     return result
 
 

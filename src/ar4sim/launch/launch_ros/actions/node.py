@@ -242,7 +242,9 @@ class Node(ExecuteProcess):
         self._entry = entry
         if entry is not None:
             self._check_named_args(entry, where)
-            if context.runtime is not None and context.runtime.options.processes:
+            processes = context.runtime is not None and context.runtime.options.processes
+            # A launch prefix wraps a command: such a node runs as a process (see make_runner).
+            if processes or self.process_description.prefix_words(context, executable):
                 named = [f"--named-arg={k}:={v}" for k, v in self.resolved_named_args.items()]
                 return [sys.executable, "-m", "ar4sim", "run", *named, package, executable, *argv]
             return [executable, *argv]
@@ -329,10 +331,15 @@ class Node(ExecuteProcess):
     def make_runner(
         self, context: LaunchContext, cmd: list[str], cwd: str | None, env: dict[str, str]
     ) -> Runner:
-        """Return an embedded node for a registered executable, else an OS process."""
+        """Return an embedded node for a registered executable, else an OS process.
+
+        A node with a launch prefix (`--launch-prefix 'xterm -e gdb --args'`) is an OS process:
+        the prefix wraps a command, which an embedded node has none of.
+        """
         entry = getattr(self, "_entry", None)
         runtime = context.runtime
-        if entry is None or runtime is None or runtime.options.processes:
+        prefixed = bool(self.process_description.final_prefix)
+        if entry is None or runtime is None or runtime.options.processes or prefixed:
             if runtime is not None:
                 runtime.log("DEBUG", self.process_name or "", "runs as an OS process")
             return super().make_runner(context, cmd, cwd, env)

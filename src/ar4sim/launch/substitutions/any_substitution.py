@@ -1,0 +1,50 @@
+"""`$(any a b …)`: 'true' when at least one operand is true ('false' when there are none)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from ar4sim.launch.frontend.expose import expose_substitution
+from ar4sim.launch.substitution import Substitution
+from ar4sim.launch.substitutions.boolean_text import to_bool, to_text
+from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
+    describe_substitutions,
+    normalize_to_list_of_substitutions,
+)
+from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
+
+if TYPE_CHECKING:
+    from ar4sim.launch.launch_context import LaunchContext
+    from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
+
+
+@expose_substitution("any")
+class AnySubstitution(Substitution):
+    """'true' or 'false': the or of any number of operands, each a boolean word."""
+
+    def __init__(self, *args: SomeSubstitutionsType) -> None:
+        super().__init__()
+        self.__args = [normalize_to_list_of_substitutions(arg) for arg in args]
+
+    @classmethod
+    def parse(cls, data: Sequence[Sequence[Substitution]]) -> AnySubstitution:
+        """Build from `$(any a b …)`."""
+        return cls(*(list(arg) for arg in data))
+
+    @property
+    def args(self) -> list[list[Substitution]]:
+        """Return the operands, as substitutions."""
+        return self.__args
+
+    def describe(self) -> str:
+        """Return `Any(a, b, …)`."""
+        return f"Any({', '.join(describe_substitutions(arg) for arg in self.__args)})"
+
+    def perform(self, context: LaunchContext) -> str:
+        """Return whether any operand is true; every operand is read, so each is checked."""
+        values = [
+            to_bool(perform_substitutions(context, arg), f"$(any) operand {n}")
+            for n, arg in enumerate(self.__args, start=1)
+        ]
+        return to_text(any(values))
