@@ -1,6 +1,6 @@
 """ros2/launch's own test suites, run against ar4sim: how much of ROS 2 launch behaves the same.
 
-    python bench/launch_upstream.py CHECKOUT
+    python bench/launch_upstream.py CHECKOUT [--launch-ros LAUNCH_ROS_CHECKOUT]
 
 CHECKOUT is a checkout of https://github.com/ros2/launch at its `jazzy` branch (nothing is
 fetched at run time). The tests of its `launch`, `launch_xml` and `launch_yaml` packages run
@@ -12,6 +12,10 @@ are not what runs here) and the doctests of upstream's modules. Upstream's `laun
 is not loaded (`--noconftest`): its one hook only keeps those doctests away from `.launch.py`
 files, and it is written for a pytest older than 8, which refuses it.
 
+With `--launch-ros`, a checkout of https://github.com/ros2/launch_ros at `jazzy`: its
+`test_launch_ros` suite runs too, with `import rclpy` answered by ar4sim's rclpy layer (its boot
+folder on the path, as `ar4sim env` sets it up), and its figures go under the key `launch_ros`.
+
 Prints one JSON line: passed, failed, errors (a test whose setup failed, or a module that does
 not import, counts one), score = passed / (passed + failed + errors), left_out (with why),
 and not_passed: each test that did not pass, with the last line of its error. Goal: score >= 0.95.
@@ -20,14 +24,17 @@ Exits 2 when CHECKOUT is missing or not such a checkout.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import Any
 
 SUITES = ("launch/test", "launch_xml/test", "launch_yaml/test")
+ROS_SUITES = ("test_launch_ros/test",)
 LINTERS = ("test_copyright.py", "test_flake8.py", "test_mypy.py", "test_pep257.py")
 PER_TEST_TIMEOUT_S = 60
 HERE = Path(__file__).resolve().parent
@@ -35,13 +42,13 @@ HERE = Path(__file__).resolve().parent
 
 def usage(why: str) -> None:
     sys.stderr.write(f"launch_upstream: {why}\n"
-                     "usage: python bench/launch_upstream.py CHECKOUT  (a checkout of "
-                     "github.com/ros2/launch, branch jazzy, holding launch/test, "
-                     "launch_xml/test and launch_yaml/test)\n")
+                     "usage: python bench/launch_upstream.py CHECKOUT [--launch-ros CHECKOUT]  "
+                     "(checkouts of github.com/ros2/launch and ros2/launch_ros, branch jazzy)\n")
     raise SystemExit(2)
 
 
-def run_suite(checkout: Path, suite: str, ignores: list[str]) -> dict[str, dict[str, str]]:
+def run_suite(checkout: Path, suite: str, ignores: list[str],
+              extra_path: list[str] | None = None) -> dict[str, dict[str, str]]:
     """Run one package's tests in a pytest of their own, as colcon does; return the outcomes."""
     with tempfile.TemporaryDirectory(prefix="launch-upstream-") as tmp:
         results = Path(tmp) / "results.json"
@@ -52,7 +59,7 @@ def run_suite(checkout: Path, suite: str, ignores: list[str]) -> dict[str, dict[
             **os.environ,
             "LAUNCH_UPSTREAM_RESULTS": str(results),
             "PYTHONPATH": os.pathsep.join(
-                [str(HERE), str(checkout / "launch" / "test"),
+                [str(HERE), str(checkout / "launch" / "test"), *(extra_path or []),
                  *filter(None, [os.environ.get("PYTHONPATH")])]),
         }
         command = [sys.executable, "-m", "pytest", "-p", "launch_upstream_plugin", "-c", str(ini),
@@ -68,23 +75,55 @@ def run_suite(checkout: Path, suite: str, ignores: list[str]) -> dict[str, dict[
             for test, entry in found.items()}
 
 
-def main() -> None:
-    given = sys.argv[1] if len(sys.argv) > 1 else os.environ.get("ROS2_LAUNCH_CHECKOUT", "")
-    if not given:
-        usage("no checkout given")
-    checkout = Path(given).resolve()
-    missing = [s for s in SUITES if not (checkout / s).is_dir()]
-    if missing:
-        usage(f"{checkout} has no {', '.join(missing)}")
-    left_out = []
+def figures(outcomes: dict[str, dict[str, str]]) -> dict[str, Any]:
+    """Return the counts, the score and what did not pass, with why."""
+    counts = {kind: 0 for kind in ("passed", "failed", "error", "skipped")}
+    for entry in outcomes.values():
+        counts[entry["outcome"]] += 1
+    ran = counts["passed"] + counts["failed"] + counts["error"]
+    return {
+        "passed": counts["passed"], "failed": counts["failed"], "errors": counts["error"],
+        "skipped": counts["skipped"],
+        "score": round(counts["passed"] / ran, 3) if ran else 0.0,
+        "not_passed": {test: f"{e['outcome']}: {e['why']}" for test, e in sorted(outcomes.items())
+                       if e["outcome"] in ("failed", "error")},
+    }
+
+
+def linter_ignores(root: Path, suites: tuple[str, ...], left_out: list[dict[str, str]]
+                   ) -> list[str]:
+    """Return pytest's --ignore options for the linters' tests, noting each as left out."""
     ignores = []
-    for suite in SUITES:
+    for suite in suites:
         for name in LINTERS:
-            path = checkout / suite / name
+            path = root / suite / name
             if path.exists():
                 ignores += ["--ignore", str(path)]
                 left_out.append({"test": f"{suite}/{name}",
                                  "why": "a linter over upstream's own sources"})
+    return ignores
+
+
+def checked(given: str, suites: tuple[str, ...]) -> Path:
+    """Return the checkout at `given`, or stop with usage when it lacks one of `suites`."""
+    if not given:
+        usage("no checkout given")
+    checkout = Path(given).resolve()
+    missing = [s for s in suites if not (checkout / s).is_dir()]
+    if missing:
+        usage(f"{checkout} has no {', '.join(missing)}")
+    return checkout
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("checkout", nargs="?", default=os.environ.get("ROS2_LAUNCH_CHECKOUT", ""))
+    parser.add_argument("--launch-ros", default="", help="a checkout of ros2/launch_ros, jazzy")
+    args = parser.parse_args()
+    checkout = checked(args.checkout, SUITES)
+    launch_ros = checked(args.launch_ros, ROS_SUITES) if args.launch_ros else None
+    left_out: list[dict[str, str]] = []
+    ignores = linter_ignores(checkout, SUITES, left_out)
     left_out.append({"test": "launch/conftest.py",
                      "why": "keeps doctests off .launch.py files; pytest 8 refuses its hook"})
     left_out.append({"test": "--doctest-modules",
@@ -92,18 +131,18 @@ def main() -> None:
     outcomes: dict[str, dict[str, str]] = {}
     for suite in SUITES:
         outcomes.update(run_suite(checkout, suite, ignores))
-    counts = {kind: 0 for kind in ("passed", "failed", "error", "skipped")}
-    for entry in outcomes.values():
-        counts[entry["outcome"]] += 1
-    ran = counts["passed"] + counts["failed"] + counts["error"]
-    print(json.dumps({
-        "passed": counts["passed"], "failed": counts["failed"], "errors": counts["error"],
-        "skipped": counts["skipped"],
-        "score": round(counts["passed"] / ran, 3) if ran else 0.0,
-        "left_out": left_out,
-        "not_passed": {test: f"{e['outcome']}: {e['why']}" for test, e in sorted(outcomes.items())
-                       if e["outcome"] in ("failed", "error")},
-    }))
+    out = {**figures(outcomes), "left_out": left_out}
+    if launch_ros is not None:
+        import ar4sim.rclpy
+
+        boot = str(Path(ar4sim.rclpy.__file__).parent / "boot")
+        ros_left_out: list[dict[str, str]] = []
+        ros_ignores = linter_ignores(launch_ros, ROS_SUITES, ros_left_out)
+        ros: dict[str, dict[str, str]] = {}
+        for suite in ROS_SUITES:
+            ros.update(run_suite(launch_ros, suite, ros_ignores, extra_path=[boot]))
+        out["launch_ros"] = {**figures(ros), "left_out": ros_left_out}
+    print(json.dumps(out))
 
 
 if __name__ == "__main__":
