@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from ar4sim.control.controllers.gripper_action import GripperResult
 from ar4sim.control.controllers.joint_state_broadcaster import (
     DynamicJointStateSample,
@@ -83,10 +85,19 @@ def point_msg(store: Any, point: TrajectoryPoint) -> Any:
     """Return a `TrajectoryPoint` as a trajectory_msgs/JointTrajectoryPoint."""
     return store.new(
         "trajectory_msgs/msg/JointTrajectoryPoint",
-        positions=list(point.positions), velocities=list(point.velocities),
-        accelerations=list(point.accelerations), effort=list(point.effort),
+        positions=_doubles(point.positions), velocities=_doubles(point.velocities),
+        accelerations=_doubles(point.accelerations), effort=_doubles(point.effort),
         time_from_start=duration_msg(store, point.time_from_start_s),
     )
+
+
+def _doubles(values: Any) -> np.ndarray:
+    """Return `values` as the float64 array a `float64[]` field holds.
+
+    Made here, the message is built without the store's check and conversion of a list (a
+    third of a JointState's cost, once per controller cycle); the array is the message's own.
+    """
+    return np.array(values, dtype=np.float64)
 
 
 def _header(store: Any, seconds: float, frame_id: str = "") -> Any:
@@ -153,14 +164,14 @@ def joint_state_msg(store: Any, sample: JointStateSample) -> Any:
     """Return a sensor_msgs/JointState."""
     return store.new("sensor_msgs/msg/JointState", header=_header(store, sample.stamp_s,
                                                                    sample.frame_id),
-                     name=list(sample.name), position=list(sample.position),
-                     velocity=list(sample.velocity), effort=list(sample.effort))
+                     name=list(sample.name), position=_doubles(sample.position),
+                     velocity=_doubles(sample.velocity), effort=_doubles(sample.effort))
 
 
 def dynamic_joint_state_msg(store: Any, sample: DynamicJointStateSample) -> Any:
     """Return a control_msgs/DynamicJointState."""
     values = [store.new("control_msgs/msg/InterfaceValue", interface_names=list(names),
-                        values=list(vals))
+                        values=_doubles(vals))
               for names, vals in zip(sample.interface_names, sample.values, strict=True)]
     return store.new("control_msgs/msg/DynamicJointState",
                      header=_header(store, sample.stamp_s, sample.frame_id),

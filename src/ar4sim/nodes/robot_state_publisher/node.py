@@ -105,7 +105,9 @@ class RobotStatePublisher:
 
     def _take_joint_states(self, msg: Any) -> None:
         names = list(msg.name)
-        positions = list(msg.position)
+        # Python floats, not numpy scalars: the transforms' arithmetic is quicker on them.
+        position = msg.position
+        positions = position.tolist() if hasattr(position, "tolist") else list(position)
         if len(positions) != len(names):
             if not positions:
                 self.logger.warning("joint_states without positions ignored")
