@@ -58,6 +58,9 @@ def run_suite(checkout: Path, suite: str, ignores: list[str],
         env = {
             **os.environ,
             "LAUNCH_UPSTREAM_RESULTS": str(results),
+            # This folder's rclpy.py (a benchmark) would pass for a ROS 2 rclpy and keep the
+            # layer, and with it `lifecycle_msgs`, `builtin_interfaces` …, out: force the layer.
+            "AR4SIM_RCLPY": "ar4sim",
             "PYTHONPATH": os.pathsep.join(
                 [str(HERE), str(checkout / "launch" / "test"), *(extra_path or []),
                  *filter(None, [os.environ.get("PYTHONPATH")])]),

@@ -470,3 +470,18 @@ def test_a_failing_matcher_fails_the_launch_with_its_error(run_launch: Runner) -
     )
     assert code == 1
     assert "KeyError: 'broken matcher'" in out and "the matcher of an event handler" in out
+
+
+def test_overlapping_runs_ending_out_of_order_leave_tempfile_a_folder_that_exists() -> None:
+    import os
+    import tempfile
+
+    from ar4sim.launch.execution.scratch_dir import ScratchDir
+
+    before = tempfile.tempdir
+    first = ScratchDir()
+    second = ScratchDir()
+    first.close()  # the earlier run ends first, its folder goes
+    second.close()
+    assert tempfile.tempdir == before or tempfile.tempdir is None
+    assert os.path.isdir(tempfile.gettempdir())

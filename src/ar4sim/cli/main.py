@@ -25,6 +25,7 @@ VERBS: tuple[str, ...] = (
     "action",
     "node",
     "param",
+    "lifecycle",
     "control",
     "moveit",
     "interface",

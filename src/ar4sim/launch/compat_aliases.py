@@ -3,8 +3,11 @@
 A ROS 2 launch file imports `launch.actions`, `launch_ros.actions` and so on. While ar4sim loads
 and runs such a file, a meta-path finder at the front of `sys.meta_path` answers those names
 with the ar4sim modules of the same role (`launch.X` is `ar4sim.launch.X`, `launch_ros.X` is
-`ar4sim.launch.launch_ros.X`). Nothing else is shadowed, and when the outermost `with` ends the
-finder and every alias it put into `sys.modules` are removed again. `ament_index_python` needs
+`ar4sim.launch.launch_ros.X`), and behind it the rclpy layer's aliases answer the interface
+packages a launch file imports for their constants (`lifecycle_msgs.msg.Transition`) and
+`rclpy` (where no ROS 2 rclpy is installed, as `ar4sim.rclpy.aliases` rules). Nothing else is
+shadowed, and when the outermost `with` ends the finder and every alias it put into
+`sys.modules` are removed again. `ament_index_python` needs
 no alias: ar4sim ships a real package of that name that answers from its own package index.
 """
 
@@ -62,10 +65,17 @@ def ros_launch_aliases() -> Iterator[None]:
     if any(isinstance(finder, _LaunchAliasFinder) for finder in sys.meta_path):
         yield
         return
+    import io
+
+    from ar4sim.rclpy.aliases import install_aliases, remove_aliases
+
     finder = _LaunchAliasFinder()
     displaced = displace(target_of)
     install(finder)
+    # Quietly: where a ROS 2 rclpy is installed it answers, and its packages with it.
+    interfaces = install_aliases(stream=io.StringIO())
     try:
         yield
     finally:
+        remove_aliases(interfaces)
         remove(finder, displaced)

@@ -79,6 +79,7 @@ class LaunchService:
         # The loop of the run in progress, guarded so that other threads can hand it events.
         self.__loop_lock = threading.RLock()
         self.__loop: asyncio.AbstractEventLoop | None = None
+        self.__loop_thread: int | None = None
         self.__task: asyncio.Task[Any] | None = None
         self.__owner_shutdowns: set[int] = set()
         self._reset_run_state()
@@ -142,7 +143,12 @@ class LaunchService:
         event = Shutdown(reason="LaunchService.shutdown() called")
         # Asked for by whoever owns the service: an orderly end, not a failure.
         self.__owner_shutdowns.add(id(event))
-        if _running_loop() is loop and not force_sync:
+        # The loop's own thread gets a coroutine, as in ROS 2, also between two
+        # `run_until_complete` steps of a loop that is not running at this moment.
+        in_loop_thread = _running_loop() is loop or (
+            not loop.is_running() and threading.get_ident() == self.__loop_thread
+        )
+        if in_loop_thread and not force_sync:
             return self.__context.emit_event(event)
         self.emit_event(event)
         return None
@@ -168,6 +174,7 @@ class LaunchService:
             if self.__loop is not None:
                 raise RuntimeError("LaunchService cannot be run multiple times concurrently")
             self.__loop = loop
+            self.__loop_thread = threading.get_ident()
             queue = self.__context._replace_event_queue()
         try:
             self.__task = asyncio.current_task()

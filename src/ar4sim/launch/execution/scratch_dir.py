@@ -32,7 +32,10 @@ class ScratchDir:
     def close(self) -> None:
         """Give `tempfile` back its previous folder and remove this run's folder and all in it."""
         if tempfile.tempdir == str(self.path):
-            tempfile.tempdir = self._previous
+            previous = self._previous
+            # Runs that overlap in one process may end out of order: a folder an earlier run
+            # has removed meanwhile is no default to go back to.
+            tempfile.tempdir = previous if previous is None or os.path.isdir(previous) else None
         shutil.rmtree(self.path, ignore_errors=True)
 
 

@@ -11,9 +11,10 @@ one runs from `<prefix>/lib/<package>/<executable>` as an OS process (a Python o
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Iterable, Mapping
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, List  # noqa: UP035 - see _PARAM_TYPES
 
 from ar4sim.launch.actions.execute_process import ExecuteProcess
 from ar4sim.launch.errors import NodeResolutionError
@@ -73,11 +74,8 @@ class Node(ExecuteProcess):
         self.__namespace = (
             None if namespace is None else normalize_to_list_of_substitutions(namespace)
         )
-        self.__parameters = list(parameters or [])
-        self.__remappings = [
-            (normalize_to_list_of_substitutions(src), normalize_to_list_of_substitutions(dst))
-            for src, dst in (remappings or [])
-        ]
+        self.__parameters = _checked_parameters(parameters)
+        self.__remappings = [(list(src), list(dst)) for src, dst in _checked_remappings(remappings)]
         self.__ros_arguments = [normalize_to_list_of_substitutions(a) for a in ros_arguments or []]
         self.__arguments = [normalize_to_list_of_substitutions(a) for a in arguments or []]
         self.__named_args = {
@@ -88,6 +86,8 @@ class Node(ExecuteProcess):
         """The node's name once visited (None: the executable's default)."""
         self.expanded_node_namespace: str | None = None
         """The node's absolute namespace once visited."""
+        self.expanded_remapping_rules: list[tuple[str, str]] = []
+        """The (from, to) remaps once visited: the scope's, then the node's own."""
         self.resolved_argv: list[str] = []
         """What the executable gets after its own name: arguments and `--ros-args …`."""
         self.resolved_named_args: dict[str, str] = {}
@@ -101,7 +101,12 @@ class Node(ExecuteProcess):
         kwargs = cls.parse_process_attributes(entity, parser)
         kwargs["package"] = parser.required_text(entity, "pkg")
         kwargs["executable"] = parser.required_text(entity, "exec")
-        for attr, key in (("name", "name"), ("namespace", "namespace"), ("ns", "namespace")):
+        for attr, key in (
+            ("name", "name"),
+            ("namespace", "namespace"),
+            ("ns", "namespace"),
+            ("exec_name", "exec_name"),
+        ):
             value = parser.text(entity, attr, optional=True)
             if value is not None:
                 kwargs[key] = value
@@ -109,7 +114,7 @@ class Node(ExecuteProcess):
             value = parser.text(entity, attr, optional=True)
             if value is not None:
                 kwargs[key] = split_arguments(value)
-        parameters = [_parse_param(item, parser) for item in entity.get_children("param")]
+        parameters = cls.parse_nested_parameters(entity.get_children("param"), parser)
         if parameters:
             kwargs["parameters"] = parameters
         remaps = []
@@ -149,10 +154,34 @@ class Node(ExecuteProcess):
         """Return the arguments given, one list of substitutions each."""
         return self.__arguments
 
+    UNSPECIFIED_NODE_NAME = "<node_name_unspecified>"
+    """Stands for the name in `node_name` when the launch file gives none."""
+    UNSPECIFIED_NODE_NAMESPACE = "<node_namespace_unspecified>"
+
     @property
-    def node_name(self) -> list[Any] | None:
+    def given_node_name(self) -> list[Any] | None:
         """Return the node name given, as substitutions (None: the executable's default)."""
         return self.__node_name
+
+    @property
+    def node_name(self) -> str:
+        """Return the node's full name ('/ns/name') once visited; RuntimeError before.
+
+        Without a name given, the name part is UNSPECIFIED_NODE_NAME.
+        """
+        if self.expanded_node_namespace is None:
+            raise RuntimeError("cannot access 'node_name' before executing action")
+        name = self.expanded_node_name or self.UNSPECIFIED_NODE_NAME
+        return self.expanded_node_namespace.rstrip("/") + "/" + name
+
+    def is_node_name_fully_specified(self) -> bool:
+        """Return whether the launch file gave the node's name (so `node_name` is its name)."""
+        return self.expanded_node_name is not None
+
+    @classmethod
+    def parse_nested_parameters(cls, params: list[Entity], parser: Parser) -> list[Any]:
+        """Return `<param>` entities as Node's `parameters` entries (dicts, ParameterFiles)."""
+        return [_parse_param(item, parser) for item in params]
 
     @property
     def node_namespace(self) -> list[Any] | None:
@@ -199,11 +228,13 @@ class Node(ExecuteProcess):
             return registry.get(package, executable)
         return None
 
-    def perform_command(self, context: LaunchContext) -> list[str]:
-        """Evaluate name, namespace, parameters and remaps; return the node's command line."""
-        package = "" if self.__package is None else perform_substitutions(context, self.__package)
-        executable = perform_substitutions(context, self.__executable)
-        self.package_name, self.executable_name = package, executable
+    def _perform_substitutions(self, context: LaunchContext) -> None:
+        """Evaluate the node's name, namespace (under the pushed one) and remaps in this scope.
+
+        Sets `expanded_node_name`, `expanded_node_namespace` ('/' when none is given or
+        pushed: ar4sim's nodes start in the root namespace) and `expanded_remapping_rules`
+        (the scope's SetRemap rules first).
+        """
         where = self.source_location or self.describe()
         if self.__node_name is not None:
             self.expanded_node_name = perform_substitutions(context, self.__node_name)
@@ -219,6 +250,20 @@ class Node(ExecuteProcess):
         self.expanded_node_namespace = check_namespace(
             make_namespace_absolute(prefix_namespace(base_ns, own_ns)), where
         )
+        remaps = list(context.launch_configurations.get(ROS_REMAPS, []))
+        remaps += [
+            (perform_substitutions(context, s), perform_substitutions(context, d))
+            for s, d in self.__remappings
+        ]
+        self.expanded_remapping_rules = remaps
+
+    def perform_command(self, context: LaunchContext) -> list[str]:
+        """Evaluate name, namespace, parameters and remaps; return the node's command line."""
+        package = "" if self.__package is None else perform_substitutions(context, self.__package)
+        executable = perform_substitutions(context, self.__executable)
+        self.package_name, self.executable_name = package, executable
+        where = self.source_location or self.describe()
+        self._perform_substitutions(context)
         argv = [perform_substitutions(context, a) for a in self.__arguments]
         argv.append("--ros-args")
         argv.extend(perform_substitutions(context, a) for a in self.__ros_arguments)
@@ -227,12 +272,7 @@ class Node(ExecuteProcess):
         if self.expanded_node_namespace != "/":
             argv += ["-r", f"__ns:={self.expanded_node_namespace}"]
         argv += self._parameter_arguments(context)
-        remaps = list(context.launch_configurations.get(ROS_REMAPS, []))
-        remaps += [
-            (perform_substitutions(context, s), perform_substitutions(context, d))
-            for s, d in self.__remappings
-        ]
-        for src, dst in remaps:
+        for src, dst in self.expanded_remapping_rules:
             argv += ["-r", f"{src}:={dst}"]
         self.resolved_argv = argv
         self.resolved_named_args = {
@@ -291,7 +331,7 @@ class Node(ExecuteProcess):
         raise NodeResolutionError(f"{where}: {message}")
 
     def _parameter_arguments(self, context: LaunchContext) -> list[str]:
-        from ar4sim.launch.launch_ros.parameter_descriptions.parameter_file import ParameterFile
+        from ar4sim.launch.launch_ros.parameter_descriptions import Parameter, ParameterFile
         from ar4sim.launch.launch_ros.parameters import (
             evaluate_parameter_dict,
             params_file_path,
@@ -304,9 +344,19 @@ class Node(ExecuteProcess):
         else:
             key = "/**"
         args: list[str] = []
-        global_params = context.launch_configurations.get(GLOBAL_PARAMS, [])
-        if global_params:
-            args += ["--params-file", write_params_file("/**", dict(global_params))]
+        # The scope's parameters, in order: runs of SetParameter's (name, value) pairs become one
+        # file each, SetParametersFromFile's paths are handed on as they are.
+        pending: dict[str, Any] = {}
+        for item in context.launch_configurations.get(GLOBAL_PARAMS, []):
+            if isinstance(item, tuple):
+                pending[item[0]] = item[1]
+                continue
+            if pending:
+                args += ["--params-file", write_params_file("/**", pending)]
+                pending = {}
+            args += ["--params-file", str(item)]
+        if pending:
+            args += ["--params-file", write_params_file("/**", pending)]
         for entry in self.__parameters:
             if isinstance(entry, Mapping):
                 args += [
@@ -314,7 +364,10 @@ class Node(ExecuteProcess):
                     write_params_file(key, evaluate_parameter_dict(context, entry)),
                 ]
             elif isinstance(entry, ParameterFile):
-                args += ["--params-file", entry.evaluate(context)]
+                args += ["--params-file", str(entry.evaluate(context))]
+            elif isinstance(entry, Parameter):
+                name, value = entry.evaluate(context)
+                args += ["--params-file", write_params_file(key, {name: value})]
             else:
                 args += ["--params-file", params_file_path(context, entry)]
         return args
@@ -363,8 +416,69 @@ class Node(ExecuteProcess):
         )
 
     def execute(self, context: LaunchContext) -> list[LaunchDescriptionEntity] | None:
-        """Resolve the node and start it (embedded or as a process)."""
-        return super().execute(context)
+        """Resolve the node and start it (embedded or as a process).
+
+        A named node is counted (`launch_ros.utilities.get_node_name_count`); a second node of
+        the same full name gets a warning, since ROS 2 tools then cannot tell them apart.
+        """
+        from ar4sim.launch.launch_ros.utilities.track_node_names import (
+            add_node_name,
+            get_node_name_count,
+        )
+
+        result = super().execute(context)
+        if self.expanded_node_namespace is not None and self.is_node_name_fully_specified():
+            add_node_name(context, self.node_name)
+            count = get_node_name_count(context, self.node_name)
+            if count > 1 and context.runtime is not None:
+                context.runtime.log(
+                    "WARNING",
+                    self.process_name or "",
+                    f"there are now at least {count} nodes with the name {self.node_name} "
+                    "created within this launch context",
+                )
+        return result
+
+
+def _checked_parameters(parameters: SomeParameters | None) -> list[Any]:
+    """Return `parameters` as a list; TypeError now (not at launch) for a malformed entry."""
+    from ar4sim.launch.launch_ros.parameter_descriptions import Parameter, ParameterFile
+    from ar4sim.launch.launch_ros.utilities.normalize_parameters import normalize_parameter_dict
+
+    if parameters is None:
+        return []
+    if isinstance(parameters, str | Mapping) or not isinstance(parameters, Iterable):
+        raise TypeError(
+            f"Node parameters must be a list (of dicts, files, Parameter), got {parameters!r}"
+        )
+    entries = list(parameters)
+    for entry in entries:
+        if isinstance(entry, Mapping):
+            normalize_parameter_dict(entry)  # raises TypeError naming a bad name or value
+        elif not isinstance(entry, Parameter | ParameterFile | str | os.PathLike | Iterable):
+            if not _is_substitution(entry):
+                raise TypeError(
+                    f"Node parameters entry {entry!r} is not valid; valid: a dict, a file path "
+                    "(text, pathlib.Path, substitutions), ParameterFile, Parameter"
+                )
+    return entries
+
+
+def _checked_remappings(remappings: SomeRemapRules | None) -> list[tuple[Any, Any]]:
+    """Return the (from, to) rules normalized; TypeError for anything but tuples of two."""
+    from ar4sim.launch.launch_ros.utilities.normalize_remap_rule import normalize_remap_rule
+
+    if remappings is None:
+        return []
+    if isinstance(remappings, str | Mapping) or not isinstance(remappings, Iterable):
+        raise TypeError(f"Node remappings must be a list of (from, to), got {remappings!r}")
+    return [normalize_remap_rule(rule) for rule in remappings]
+
+
+def _is_substitution(value: Any) -> bool:
+    from ar4sim.launch.substitution import Substitution
+
+    return isinstance(value, Substitution)
 
 
 def _describe(subs: list[Any] | None) -> str:
@@ -408,6 +522,28 @@ def _parse_param(entity: Entity, parser: Parser) -> Any:
             group.update(value)
         entity.assert_entity_completely_parsed()
         return {name: group}
+    type_name = entity.get_attr("type", optional=True)
     value = parser.value(entity, "value")
     entity.assert_entity_completely_parsed()
-    return {name: value}
+    if type_name is None:
+        return {name: value}
+    from ar4sim.launch.launch_ros.parameter_descriptions import ParameterValue
+
+    if type_name not in _PARAM_TYPES:
+        raise entity.error(
+            f"<param type='{type_name}'> is not a type; valid: {', '.join(_PARAM_TYPES)}"
+        )
+    return {name: ParameterValue(value, value_type=_PARAM_TYPES[type_name])}
+
+
+_PARAM_TYPES: dict[str, Any] = {
+    "str": str,
+    "int": int,
+    "float": float,
+    "bool": bool,
+    "list_of_str": List[str],  # noqa: UP006 - the spelling value_type compares against
+    "list_of_int": List[int],  # noqa: UP006
+    "list_of_float": List[float],  # noqa: UP006
+    "list_of_bool": List[bool],  # noqa: UP006
+}
+"""The names `<param type=>` takes, as launch_ros's markup spells them."""

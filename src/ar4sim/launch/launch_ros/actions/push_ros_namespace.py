@@ -61,3 +61,7 @@ class PushRosNamespace(Action):
         )
         context.launch_configurations[ROS_NAMESPACE] = check_namespace(combined, where)
         return None
+
+
+PushROSNamespace = PushRosNamespace
+"""The spelling launch_ros uses since Jazzy; PushRosNamespace stays as its alias."""

@@ -42,6 +42,16 @@ class SetParameter(Action):
             condition=parser.parse_condition(entity),
         )
 
+    @property
+    def name(self) -> list[Any]:
+        """Return the parameter name, as substitutions."""
+        return self.__name
+
+    @property
+    def value(self) -> Any:
+        """Return the value as given (substitutions, a plain value or a ParameterValue)."""
+        return self.__value
+
     def describe(self) -> str:
         """Return `SetParameter(name, value)`."""
         return f"SetParameter({describe_substitutions(self.__name)}, {self.__value!r})"

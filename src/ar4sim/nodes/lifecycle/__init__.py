@@ -1,0 +1,1 @@
+"""lifecycle: the managed talker of ROS 2's lifecycle demo."""
