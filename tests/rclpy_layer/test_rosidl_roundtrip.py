@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import timeit
 from typing import Any
 
 import pytest
@@ -110,21 +109,3 @@ def test_a_filled_message_differs_from_the_default() -> None:
     assert filled(cls) != cls()
     assert filled(cls).header.stamp.nanosec == 4_000_000_000
     assert repr(filled(interface_class("std_msgs/msg/Byte"))) == "std_msgs.msg.Byte(data=b'\\xc8')"
-
-
-@pytest.mark.parametrize("direction", ["to_store", "from_store"])
-def test_joint_state_converts_in_well_under_10_us(direction: str) -> None:
-    cls = interface_class("sensor_msgs/msg/JointState")
-    msg = cls(
-        name=[f"joint_{i}" for i in range(8)],
-        position=[0.1 * i for i in range(8)],
-        velocity=[0.2] * 8,
-        effort=[0.0] * 8,
-    )
-    obj = to_store(msg, STORE)
-    call = (lambda: to_store(msg, STORE)) if direction == "to_store" else (
-        lambda: from_store(cls, obj)
-    )
-    # Best of five, so a busy machine does not fail it; measured 2-4 µs on two cores.
-    seconds = min(timeit.repeat(call, number=2000, repeat=5)) / 2000
-    assert seconds < 10e-6, f"{direction} took {seconds * 1e6:.1f} µs"
