@@ -22,8 +22,6 @@ from ar4sim.launch.utilities.type_utils import (
 
 if TYPE_CHECKING:
     from ar4sim.graph.timer import Timer
-    from ar4sim.launch.frontend.entity import Entity
-    from ar4sim.launch.frontend.parser import Parser
     from ar4sim.launch.launch_context import LaunchContext
     from ar4sim.launch.launch_description_entity import LaunchDescriptionEntity
     from ar4sim.launch.some_substitutions_type import SomeSubstitutionsType
@@ -51,15 +49,7 @@ class ROSTimer(TimerAction):
         self.__done: asyncio.Future[None] | None = None
         self.__task: asyncio.Task[None] | None = None
 
-    @classmethod
-    def parse(cls, entity: Entity, parser: Parser) -> ROSTimer:
-        """Build from `<ros_timer period=>` with nested actions."""
-        period = entity.get_attr("period", data_type=float, can_be_str=True)
-        return cls(
-            period=parser.parse_if_substitutions(period),
-            actions=[parser.parse_action(child) for child in entity.children],
-            condition=parser.parse_condition(entity),
-        )
+    # `<ros_timer period=>` parses as `<timer>` does: TimerAction.parse builds `cls`.
 
     def describe(self) -> str:
         """Return `ROSTimer(period=…)`."""
