@@ -9,10 +9,10 @@ VIEWER_PORT ?= 8080
 .PHONY: venv system-deps test-deps run test lint typecheck pytest bench launch-upstream clean
 
 # Debian packages: offscreen rendering (EGL on Mesa, OSMesa) for every run; a browser and a
-# virtual display for the viewer's tests. Installed where missing when root, else the apt-get
-# line is printed.
+# virtual display for the viewer's tests, and ffprobe (ffmpeg) to check datasets' videos.
+# Installed where missing when root, else the apt-get line is printed.
 SYSTEM_PACKAGES := libegl1 libgl1-mesa-dri libosmesa6
-TEST_PACKAGES := chromium xvfb
+TEST_PACKAGES := chromium xvfb ffmpeg
 define apt_install
 	@missing=""; command -v dpkg >/dev/null || exit 0; \
 	for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \

@@ -292,3 +292,45 @@ def test_a_direct_subscription_runs_in_the_publishing_thread_without_an_executor
     thread.join()
     # Delivered before publish returned, on its thread, and nobody spun an executor.
     assert seen == [("now", "the publisher")]
+
+
+def test_raw_subscriptions_get_cdr_and_serialized_publishing_reaches_every_kind(
+    ctx: Context,
+) -> None:
+    """A recorder subscribes raw and a player publishes bytes: both sides meet the rest."""
+    node = Node(ctx, "raw")
+    raw: list[bytes] = []
+    typed: list[str] = []
+    node.create_subscription("std_msgs/msg/String", "/raw", raw.append, 10, raw=True,
+                             direct=True)
+    node.create_subscription("std_msgs/msg/String", "/raw", lambda m: typed.append(m.data), 10,
+                             direct=True)
+    latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub = node.create_publisher("std_msgs/msg/String", "/raw", latched)
+    pub.publish(ctx.store.new("std_msgs/msg/String", data="object"))
+    cdr = ctx.store.serialize(ctx.store.new("std_msgs/msg/String", data="bytes"),
+                              "std_msgs/msg/String")
+    assert pub.publish_serialized(cdr)
+    assert typed == ["object", "bytes"]
+    assert raw[0][:4] == b"\x00\x01\x00\x00" and b"object" in raw[0]
+    assert raw[1] == cdr
+    # The transient-local cache keeps the message, so a late subscriber gets "bytes" too.
+    assert [m.data for m in pub.latched()] == ["bytes"]
+    with pytest.raises(GraphError, match="not a CDR std_msgs/msg/String"):
+        pub.publish_serialized(b"\x00\x01")
+
+
+def test_raw_subscription_takes_another_process_bytes_undecoded(ctx: Context, peer) -> None:
+    node = Node(ctx, "raw_listener")
+    got: list[bytes] = []
+    node.create_subscription("std_msgs/msg/String", "/xchatter", got.append, 10, raw=True)
+    ack = node.create_publisher("std_msgs/msg/String", "/xack", 10)
+    child = peer(CHILD_TALKER)
+    child.wait_line("ready")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    assert spin_until(executor, lambda: len(got) >= 2, 10.0)
+    assert all(isinstance(b, bytes) and b"msg " in b for b in got)
+    assert ctx.store.deserialize(got[0], "std_msgs/msg/String").data.startswith("msg ")
+    ack.publish(ctx.store.new("std_msgs/msg/String", data="ok"))
+    assert "acked" in child.finish()

@@ -240,6 +240,7 @@ class Node:
         callback_group: CallbackGroup | None = None,
         form: type | None = None,
         direct: bool = False,
+        raw: bool = False,
     ) -> Subscription:
         """Call `callback(msg)` (in the executor) for each message of `msg_type` on `topic`.
 
@@ -247,7 +248,8 @@ class Node:
         (see `Publisher.publish_form`). `direct`: call `callback` at once in the thread that
         delivers the message (a publisher's of this process, or the transport's) instead of
         in the executor: for a short callback that guards its own state, it saves the hand-over
-        to another thread.
+        to another thread. `raw`: `callback` gets the message's CDR bytes (with the
+        encapsulation header) instead of the message.
         """
         self._check_alive()
         subscription = Subscription(
@@ -259,6 +261,7 @@ class Node:
             callback_group or self.default_callback_group,
             direct=direct,
             form=form,
+            raw=raw,
         )
         self._track(subscription)
         return subscription

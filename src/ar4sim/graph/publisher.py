@@ -122,6 +122,41 @@ class Publisher:
             subscription._deliver_local(msg, self.msg_type)
         return self._send_out(msg)
 
+    def publish_serialized(self, data: bytes) -> bool:
+        """Send `data`, a message of this type already in CDR (a bag being played); as `publish`.
+
+        Other processes get the bytes as they are; this process's subscriptions and the
+        transient-local cache need the message, read once and only if one of them is there.
+        Bytes that do not read as this type raise GraphError.
+        """
+        if self._destroyed:
+            self._warn_once(f"publisher of {self.topic_name} was destroyed; message dropped")
+            return False
+        self.publish_count += 1
+        msg = None
+        if self._local.subscriptions or self._cache is not None:
+            try:
+                msg = self._store.deserialize(bytes(data), self.msg_type)
+            except Exception as exc:
+                raise GraphError(
+                    f"publisher of {self.topic_name}: {len(data)} bytes are not a CDR "
+                    f"{self.msg_type}: {exc}"
+                ) from exc
+            for subscription in self._local.subscriptions:
+                if subscription.raw:
+                    subscription._enqueue(bytes(data))
+                else:
+                    subscription._deliver_local(msg, self.msg_type)
+        if self._cache is not None:
+            self._cache.append(msg)
+        if self._remote_matched:
+            try:
+                self._zpub.put(bytes(data), attachment=attachment.encode(next(self._seq), self.gid))
+            except Exception as exc:  # the session closed under a publishing thread
+                self._warn_once(f"publisher of {self.topic_name} cannot send: {exc}")
+                return False
+        return True
+
     def publish_form(
         self, msg: Any, form: type, to_store: Callable[[Any], Any], copy: Callable[[Any], Any]
     ) -> bool:

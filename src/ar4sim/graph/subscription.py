@@ -3,6 +3,8 @@
 Messages from publishers of this process arrive as objects (`_deliver_local`); from other
 processes they arrive as CDR samples on a Zenoh thread (`_on_sample`), are read there, and join
 the same queue. A malformed sample or one of another type is dropped and counted, with a warning.
+A raw subscription (a recorder, a bridge) takes the CDR bytes as they came: from another process
+nothing is decoded, from this one the object is serialized once.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ class Subscription:
         *,
         direct: bool = False,
         form: type | None = None,
+        raw: bool = False,
     ) -> None:
         import zenoh
 
@@ -56,6 +59,7 @@ class Subscription:
         # Another layer's message class the callback takes too (the rclpy layer's rosidl
         # class): a publisher of this process sending that class hands over a copy of its own.
         self.form = form
+        self.raw = raw
         self._store = store
         self._dds_type = store.dds_type_name(msg_type)
         self._hash = store.type_hash(msg_type)
@@ -122,7 +126,7 @@ class Subscription:
         if msg_type != self.msg_type:
             self._type_mismatch(msg_type, "this process")
             return
-        self._enqueue(msg)
+        self._enqueue(self._store.serialize(msg, msg_type) if self.raw else msg)
 
     def _on_sample(self, sample: Any) -> None:
         try:
@@ -136,7 +140,8 @@ class Subscription:
                 meta = attachment.Attachment.decode(att.to_bytes()) if att is not None else None
                 if meta is not None and meta.source_gid in self._local_gids:
                     return  # already delivered as an object
-            msg = self._store.deserialize(sample.payload.to_bytes(), self.msg_type)
+            data = sample.payload.to_bytes()
+            msg = data if self.raw else self._store.deserialize(data, self.msg_type)
         except Exception as exc:
             self.dropped_malformed += 1
             if _should_warn(self.dropped_malformed):

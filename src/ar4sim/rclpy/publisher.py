@@ -44,8 +44,7 @@ class Publisher:
             publisher.publish_form(msg, self.msg_type, self._to_store, self._copy)
             return
         if isinstance(msg, (bytes, bytearray, memoryview)):
-            store = publisher.node.context.store
-            publisher.publish(store.deserialize(bytes(msg), publisher.msg_type))
+            publisher.publish_serialized(bytes(msg))
             return
         if not isinstance(msg, self.msg_type):
             raise TypeError(f"Expected {self.msg_type}, got {type(msg)}")

@@ -37,13 +37,12 @@ class Subscription:
         self._from_store = from_store_function(msg_type)
         self._subscription: GraphSubscription = graph_node.create_subscription(
             _type_name(msg_type), topic, self._on_message, qos_profile._to_graph(),
-            callback_group=callback_group, form=None if raw else msg_type,
+            callback_group=callback_group, form=None if raw else msg_type, raw=raw,
         )  # fmt: skip
 
     def _on_message(self, msg: Any) -> None:
         if self.raw:
-            store = self._graph_node.context.store
-            arg: Any = store.serialize(msg, self._subscription.msg_type)
+            arg: Any = msg  # the graph's raw subscription hands over the CDR bytes
         elif msg.__class__ is self.msg_type:
             arg = msg  # a copy a publisher of this layer and process made for this subscription
         else:
