@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 # The web viewer's port for `make run` (`make run VIEWER_PORT=8090`); the next free one if taken.
 VIEWER_PORT ?= 8080
 
-.PHONY: venv system-deps test-deps run test lint typecheck pytest bench launch-upstream clean
+.PHONY: venv system-deps test-deps run test test-browser lint typecheck pytest bench launch-upstream clean
 
 # Debian packages: offscreen rendering (EGL on Mesa, OSMesa) for every run; a browser and a
 # virtual display for the viewer's tests, and ffprobe (ffmpeg) to check datasets' videos.
@@ -54,11 +54,15 @@ pytest: venv test-deps
 
 test: lint typecheck pytest
 
+# The viewer's checks in chromium (about two minutes), left out of `make test`; one JSON line.
+test-browser: venv test-deps
+	$(BIN)/python bench/browser.py
+
 # Every benchmark prints one JSON line; system_rig.py, arm_client.py and the plugin are helpers,
 # and launch_upstream.py needs a checkout (its own target, below).
 BENCH_HELPERS := bench/system_rig.py bench/arm_client.py bench/launch_upstream_plugin.py \
   bench/launch_upstream.py
-bench: venv
+bench: venv test-deps
 	for b in $(filter-out $(BENCH_HELPERS),$(wildcard bench/*.py)); do $(BIN)/python $$b; done
 
 # ros2/launch's own test suites against ar4sim, from a checkout of its jazzy branch:

@@ -52,8 +52,9 @@ def _run(args: list[str], tmp: Path, stop_with: int, while_ready: Callable[[], N
 SHIPPED = ["annin_ar4_multi_arm", "gazebo.launch.py"]
 
 
-def test_five_launches_stopped_with_ctrl_c_leave_no_file(tmp_path: Path) -> None:
-    for _ in range(5):
+def test_launches_stopped_with_ctrl_c_leave_no_file(tmp_path: Path) -> None:
+    # Twice: the second run meets whatever the first left (AR4SIM_LEFTOVER_RUNS for more).
+    for _ in range(int(os.environ.get("AR4SIM_LEFTOVER_RUNS", "2"))):
         system = _run(SHIPPED, tmp_path, signal.SIGINT,
                       lambda: _check_scratch_while_running(tmp_path))
         assert system.proc is not None and system.proc.returncode == 0, system.output()

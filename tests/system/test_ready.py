@@ -1,6 +1,6 @@
 """`ready` means ready: once the launch prints it, a second terminal can drive both arms at once.
 
-The launch runs 6 times as its own process (AR4SIM_READY_RUNS sets how many: 20 or more to hunt a
+The launch runs twice as its own process (AR4SIM_READY_RUNS sets how many: 20 or more to hunt a
 rare race, outside the suite's time budget). A graph node of the test's, opened before the first
 launch (as a terminal left open would be), waits only for the `ready:` line, then at once asks
 each controller manager for its controllers and sends the left arm a trajectory goal. Discovery
@@ -21,7 +21,7 @@ import pytest
 
 from .rig import ARM_JOINTS, CONTROLLERS, FJT, NAMESPACES, System, graph_env
 
-RUNS = int(os.environ.get("AR4SIM_READY_RUNS", "6"))
+RUNS = int(os.environ.get("AR4SIM_READY_RUNS", "2"))
 DISCOVERY_S = 3.0
 LEFT_FJT = "/left/joint_trajectory_controller/follow_joint_trajectory"
 

@@ -17,7 +17,7 @@ from .browser import Browser, ensure_chromium
 from .page import arm_sliders, click_slider, scene_blobs, settled_picture
 from .pictures import yellow_mask
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.timeout(120), pytest.mark.browser]
 
 
 @dataclass

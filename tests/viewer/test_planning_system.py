@@ -407,6 +407,7 @@ def _click_in_arm(browser: Any, label: str, kind: str, text: str) -> None:
     _click(browser, where)
 
 
+@pytest.mark.browser
 @pytest.mark.timeout(480)  # a loaded machine slows chromium's software WebGL most of all
 def test_in_the_page_plan_draws_the_ghost_and_plan_and_execute_moves_the_arm(
         rig: Rig, tmp_path: Path) -> None:

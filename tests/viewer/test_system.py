@@ -29,7 +29,7 @@ from .pictures import yellow_blobs, yellow_mask
 REPO = Path(__file__).resolve().parents[2]
 URL = re.compile(r"the viewer is at (http://\S+)")
 
-pytestmark = pytest.mark.timeout(150)
+pytestmark = [pytest.mark.timeout(150), pytest.mark.browser]
 
 
 def _until(condition: Callable[[], Any], timeout_s: float, what: str | Callable[[], str],

@@ -282,6 +282,7 @@ def _let_go(panel: Any, held: set[str]) -> None:
 # The page renders the arms with software WebGL on a shared machine, where its timers may run
 # late: the tests wait for repeats to come rather than for them to come on time.
 
+@pytest.mark.browser
 def test_a_pressed_button_holds_its_jog_until_released(page: Page) -> None:
     browser = page.browser
     x, y = _button_centre(page, "+z")
@@ -296,6 +297,7 @@ def test_a_pressed_button_holds_its_jog_until_released(page: Page) -> None:
     _let_go(page.panel, set())
 
 
+@pytest.mark.browser
 def test_the_keys_hold_jogs_only_while_the_keyboard_is_given_to_the_arm(page: Page) -> None:
     panel, browser = page.panel, page.browser
     _button_centre(page, "+x")  # the buttons are on the page
