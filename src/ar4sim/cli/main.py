@@ -31,8 +31,12 @@ VERBS: tuple[str, ...] = (
     "interface",
     "pkg",
     "snapshot",
+    "image",
     "record_video",
+    "plot",
     "demo",
+    "bag",
+    "dataset",
 )
 
 # Verbs whose standard output is not guarded: a launch routes its own output (its processes'

@@ -185,6 +185,20 @@ class GazeboPlugin:
 
 
 @dataclass(frozen=True)
+class GazeboSensor:
+    """A `<sensor>` of a `<gazebo reference="LINK">` block, kept as written for the simulator.
+
+    The simulator reads the element and checks `reference` (its sensor types are its own),
+    as ROS's URDF parser leaves `<gazebo>` blocks to Gazebo.
+    """
+
+    reference: str
+    name: str
+    type: str
+    element: XmlElement = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True)
 class UrdfModel:
     """A robot: named links and joints forming one tree, with its control and gazebo blocks."""
 
@@ -194,6 +208,7 @@ class UrdfModel:
     ros2_control: tuple[ControlSystem, ...] = ()
     gazebo_plugins: tuple[GazeboPlugin, ...] = ()
     source: str = "<string>"
+    gazebo_sensors: tuple[GazeboSensor, ...] = ()
 
     @property
     def root(self) -> str:
@@ -284,6 +299,9 @@ def parse_urdf(text: str, source: str = "<string>") -> UrdfModel:
             _gazebo_plugin(p) for g in root.findall("gazebo") for p in g.findall("plugin")
         ),
         source=source,
+        gazebo_sensors=tuple(
+            _gazebo_sensor(g, s) for g in root.findall("gazebo") for s in g.findall("sensor")
+        ),
     )
     _check_tree(model)
     _check_control(model)
@@ -495,6 +513,13 @@ def _gazebo_plugin(element: XmlElement) -> GazeboPlugin:
         namespace=namespace.text if namespace is not None else "",
         line=element.line,
     )
+
+
+def _gazebo_sensor(block: XmlElement, element: XmlElement) -> GazeboSensor:
+    # ROS's own parser skips <gazebo> blocks: a bad one fails the simulator's spawn, not this.
+    return GazeboSensor(reference=(block.get("reference") or "").strip(),
+                        name=element.get("name", "") or "", type=element.get("type", "") or "",
+                        element=element)
 
 
 def _check_tree(model: UrdfModel) -> None:

@@ -55,6 +55,8 @@ BUILTIN: tuple[Executable, ...] = (
                description="a gamepad on joy (sensor_msgs/Joy) in joy_node's Xbox order, via SDL2"),
     Executable("joy", "game_controller_node", "ar4sim.nodes.joy.node:game_controller_main",
                description="a gamepad on joy (sensor_msgs/Joy) in SDL's GameController order"),
+    Executable("foxglove_bridge", "foxglove_bridge", "ar4sim.nodes.foxglove_bridge.node:main",
+               description="serve the graph to the Foxglove app over WebSocket (port 8765)"),
     Executable("annin_ar4_joystick_servo", "joystick_servo.py",
                "ar4sim.nodes.annin_ar4_joystick_servo.joystick_servo:main",
                description="a gamepad's /joy drives one arm at a time through servo_node"),

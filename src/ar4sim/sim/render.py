@@ -178,6 +178,9 @@ class OffscreenRenderer:
         """Free the OpenGL context."""
         gl = getattr(self, "_gl", None)
         if gl is not None:
+            # MuJoCo frees its GL objects in the current context: this renderer's must be it,
+            # not another renderer's of the same thread.
+            gl.make_current()
             self._context.free()
             gl.free()
             self._gl = None  # type: ignore[assignment]

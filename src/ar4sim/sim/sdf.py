@@ -3,8 +3,9 @@
 Covers what Gazebo worlds for arms use: `<physics>` (step size, real-time factor), `<gravity>`,
 lights, `<scene>`/`<gui>` camera, ground planes, static and dynamic models made of boxes,
 cylinders, spheres, capsules, ellipsoids, planes and meshes, joints between links, and
-`<include>` of models by `model://`, `package://`, `file://` or relative URI. Names follow
-Gazebo's scoping: the body of link `l` in model `m` is `m::l`.
+`<include>` of models by `model://`, `package://`, `file://` or relative URI, and camera
+sensors of links (see `cameras`). Names follow Gazebo's scoping: the body of link `l` in model
+`m` is `m::l`, the MuJoCo camera of its sensor `s` is `m::l::s`.
 """
 
 from __future__ import annotations
@@ -20,8 +21,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ar4sim.sim.cameras import CameraSensor, add_camera, mujoco_camera_quat, parse_sensor
 from ar4sim.sim.errors import WorldFileError
-from ar4sim.sim.pose import Pose, quat_from_matrix
+from ar4sim.sim.pose import Pose
 
 if TYPE_CHECKING:
     import mujoco
@@ -65,6 +67,8 @@ class ModelInfo:
     bodies: tuple[str, ...]
     joint_prefix: str = ""
     """Put in front of a joint's own name to get its MuJoCo name."""
+    cameras: tuple[CameraSensor, ...] = ()
+    """The model's camera sensors, placed as MuJoCo cameras on its bodies."""
 
 
 @dataclass
@@ -188,6 +192,10 @@ class _Loader:
         """Return a WorldFileError pointing at `elem`."""
         source, line = self._where.get(id(elem), ("<string>", 0))
         return WorldFileError(message, source, line)
+
+    def locate(self, elem: object) -> tuple[str, int]:
+        """Return the (file, line) `elem` came from."""
+        return self._where.get(id(elem), ("<string>", 0))
 
     def warn(self, elem: ET.Element, message: str) -> None:
         """Record a warning pointing at `elem`."""
@@ -351,10 +359,8 @@ class _Loader:
         if camera_el is None or camera_el.find("pose") is None:
             return
         pose = self.pose(camera_el)
-        # Columns: MuJoCo camera axes x (right), y (up), z (backwards) in Gazebo camera axes.
-        fix = np.array([[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-        q = quat_from_matrix(pose.rotation() @ fix)
-        spec.worldbody.add_camera(name="gui", pos=list(pose.position), quat=list(q))
+        spec.worldbody.add_camera(name="gui", pos=list(pose.position),
+                                  quat=mujoco_camera_quat(pose))
 
     # -- includes -------------------------------------------------------------------------------
     def include(
@@ -553,6 +559,10 @@ class _Loader:
 
         for link_name in link_els:
             build(link_name, ())
+        cameras = tuple(
+            camera for link_name, link_el in link_els.items()
+            for camera in self.sensors(bodies[link_name], link_el, f"{model_name}::{link_name}")
+        )
         if not self.flag(model_el, "self_collide", False):
             # SDF's default: the links of one model do not collide with each other.
             names = [f"{model_name}::{n}" for n in link_els]
@@ -571,7 +581,21 @@ class _Loader:
             T_canonical_model=link_poses[first].inverse(),
             bodies=tuple(f"{model_name}::{n}" for n in link_els),
             joint_prefix=f"{model_name}::",
+            cameras=cameras,
         )
+
+    def sensors(self, body: mujoco.MjsBody, link_el: ET.Element, scope: str
+                ) -> list[CameraSensor]:
+        """Add a link's camera sensors to its body; warn of sensors of other types."""
+        found: list[CameraSensor] = []
+        for sensor_el in link_el.findall("sensor"):
+            sensor = parse_sensor(sensor_el, self.locate, f"{scope}::{sensor_el.get('name', '')}")
+            if sensor is None:
+                self.warn(sensor_el, f"<sensor type=\"{sensor_el.get('type', '')}\"> of link "
+                          f"'{scope}' is not simulated (cameras and depth cameras are); skipped")
+                continue
+            found.append(add_camera(body, sensor, f"{scope}::{sensor.name}"))
+        return found
 
     def add_joint(
         self, body: mujoco.MjsBody, joint_el: ET.Element, model_name: str, T_model_link: Pose

@@ -514,15 +514,21 @@ class World:
         `name` dropped), e.g. `left_arm/joint_1`.
         """
         from ar4sim.description.errors import DescriptionError
-        from ar4sim.description.mjspec import attach_robot
+        from ar4sim.description.mjspec import attach_robot, robot_names
+        from ar4sim.description.urdf import parse_urdf
+        from ar4sim.sim.cameras import place_cameras, urdf_cameras
 
         prefix = name.strip("/") + "/"
 
         def build(spec: mujoco.MjSpec) -> ModelInfo:
             try:
-                placed = attach_robot(spec, urdf, prefix, pose)
+                robot = parse_urdf(urdf, "<robot_description>")
+                # The robot's <gazebo reference=…> cameras, checked before anything is added.
+                sensors = urdf_cameras(robot, robot_names(robot, prefix).bodies)
+                placed = attach_robot(spec, robot, prefix, pose)
             except DescriptionError as exc:
                 raise SpawnError(str(exc)) from exc
+            cameras = place_cameras(spec, sensors, prefix)
             # Gazebo's default for a model is <self_collide>false</self_collide>: its links
             # collide with the world and other models, never with each other.
             bodies = sorted(placed.bodies.values())
@@ -532,7 +538,7 @@ class World:
             return ModelInfo(
                 name=name, static=False, canonical_body=placed.root_body,
                 T_canonical_model=Pose(), bodies=tuple(placed.bodies.values()),
-                joint_prefix=prefix,
+                joint_prefix=prefix, cameras=cameras,
             )
 
         return self.add_to_spec(name, build)

@@ -18,7 +18,9 @@ It owns a World and the thread that steps it, and offers (for world `<name>`):
   out (with its controller manager);
 - `/world/<name>/set_pose` (ros_gz_interfaces/srv/SetEntityPose): puts the model
   `entity.name` at `pose` (a free model comes to rest there);
-- parameter `real_time_factor` (double, ≥ 0; 0 = as fast as possible), dynamic.
+- parameter `real_time_factor` (double, ≥ 0; 0 = as fast as possible), dynamic;
+- each camera sensor's `sensor_msgs/msg/Image` and `CameraInfo` (see `camera_server`), for the
+  world file's models and spawned ones alike.
 
 A spawned robot whose URDF carries the gz_ros2_control plugin gets a controller manager in the
 plugin's namespace (see `ros2_control_plugin`), built by `make_manager` (the executable passes
@@ -34,6 +36,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph.qos import HistoryPolicy, QoSProfile
+from ar4sim.sim.camera_server import serve_cameras
 from ar4sim.sim.errors import SimError
 from ar4sim.sim.pose import Pose
 from ar4sim.sim.ros2_control_plugin import (
@@ -136,6 +139,11 @@ class WorldServer:
         )
         # Other processes draw the world from this (ar4sim snapshot, record-video).
         self.scene = serve_scene(self.node, world)
+        try:
+            self.cameras = serve_cameras(self.node, world)
+        except SimError:
+            self.node.destroy_node()
+            raise
         given = self.node.declare_parameter("real_time_factor", float(world.real_time_factor))
         # `-p real_time_factor:=…` on the command line wins over the world file.
         result = self._on_parameters([given])
@@ -177,6 +185,7 @@ class WorldServer:
             self._thread.join(timeout=5.0)
             self._idle_thread.join(timeout=5.0)
         self.world.remove_hook(self._publish_hook)
+        self.cameras.close()
         for robot in self.robots:
             self.world.remove_hook(robot.hook)
             self.world.remove_hook(robot.reset_hook)
@@ -315,6 +324,7 @@ class WorldServer:
         where = pose or Pose()
         if root == "robot":
             info = self.world.spawn_urdf(name, text, where)
+            self._serve_cameras(info)
             config = find_plugin(text)
             if config is not None:
                 robot = attach_controller_manager(
@@ -325,12 +335,21 @@ class WorldServer:
                     self._on_robot(robot)
         elif root in ("sdf", "model"):
             info = self.world.spawn_sdf(name, text, where, source=source)
+            self._serve_cameras(info)
         else:
             raise SimError(
                 f"the model's root element is <{root}>; expected <robot> (URDF) or <sdf>/<model>"
             )
         self.logger.info(f"spawned '{info.name}' at {tuple(round(v, 4) for v in where.position)}")
         return info
+
+    def _serve_cameras(self, info: ModelInfo) -> None:
+        """Publish a spawned model's cameras; one whose topic is taken takes the model out."""
+        try:
+            self.cameras.add(info.name, info.cameras)
+        except SimError:
+            self.world.remove_model(info.name)
+            raise
 
     def _on_remove(self, request: Any, response: Any) -> Any:
         entity = request.entity
@@ -357,6 +376,7 @@ class WorldServer:
         for robot in [r for r in self.robots if r.model.name == name]:
             detach_controller_manager(self.world, robot)
             self.robots.remove(robot)
+        self.cameras.remove(name)
         self.world.remove_model(name)
         self.logger.info(f"removed '{name}'")
 

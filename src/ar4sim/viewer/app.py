@@ -107,6 +107,12 @@ class Viewer:
         self._models: dict[str, Any] = {}
         self.keyboard = KeyboardSeat()  # which arm's teleop folder the page's jog keys drive
         self._setup_scene()
+        from ar4sim.viewer.plot_panel import PlotPanels
+
+        self.plots = PlotPanels(self.server, self.node)  # each arm's joint charts, a few Hz
+        from ar4sim.viewer.dataset_panel import DatasetPanel
+
+        self.dataset = DatasetPanel(self.server.gui, self.node)  # `dataset record`'s episodes
         self.world_models = WorldModelsDrawing(self.server.scene)
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)

@@ -3,11 +3,16 @@
 Each arm gets a robot_state_publisher (its URDF from xacro), a spawner for its joint state
 broadcaster, trajectory controller and gripper controller, and a `create` node that places it
 in the world (x = -0.5 m for /left, 0.5 m for /right). One bridge brings the world's /clock.
+
+Cameras: `scene_camera:=true` (the default) runs the world with a camera that sees both arms
+(/scene_camera/image_raw, /scene_camera/camera_info), `false` the empty world;
+`wrist_cameras:=true` gives each arm a camera on its flange (/left/wrist_camera/image_raw, ...).
 """
 
 import tempfile
 
 from launch.actions import DeclareLaunchArgument, IncludeLaunchDescription
+from launch.conditions import IfCondition, UnlessCondition
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 from launch.substitution import Substitution
 from launch.substitutions import (
@@ -47,7 +52,7 @@ class ControllersFileWithPrefix(Substitution):
         return out.name
 
 
-def arm_nodes(namespace, ar_model):
+def arm_nodes(namespace, ar_model, wrist_camera):
     controllers = ControllersFileWithPrefix(
         PathJoinSubstitution([FindPackageShare("annin_ar4_driver"), "config", "controllers.yaml"])
     )
@@ -61,6 +66,8 @@ def arm_nodes(namespace, ar_model):
             " ar_model:=",
             ar_model,
             f" namespace:={namespace}",
+            " wrist_camera:=",
+            wrist_camera,
             " simulation_controllers:=",
             controllers,
         ]
@@ -114,20 +121,33 @@ def arm_nodes(namespace, ar_model):
 
 def generate_launch_description():
     ar_model = LaunchConfiguration("ar_model")
-    world = PathJoinSubstitution([FindPackageShare("annin_ar4_gazebo"), "worlds", "empty.world"])
-    world_server = IncludeLaunchDescription(
-        PythonLaunchDescriptionSource(
-            PathJoinSubstitution([FindPackageShare("ros_gz_sim"), "launch", "gz_sim.launch.py"])
-        ),
-        launch_arguments=[("gz_args", ["-r -v 4 ", world]), ("on_exit_shutdown", "True")],
-    )
+    scene_camera = LaunchConfiguration("scene_camera")
+    # The scene camera is a sensor of the world file, so the argument picks the world.
+    worlds = [
+        (PathJoinSubstitution([FindPackageShare("annin_ar4_multi_arm"), "worlds",
+                               "dual_arm.world"]), IfCondition(scene_camera)),
+        (PathJoinSubstitution([FindPackageShare("annin_ar4_gazebo"), "worlds", "empty.world"]),
+         UnlessCondition(scene_camera)),
+    ]
+    world_servers = [
+        IncludeLaunchDescription(
+            PythonLaunchDescriptionSource(
+                PathJoinSubstitution([FindPackageShare("ros_gz_sim"), "launch",
+                                      "gz_sim.launch.py"])
+            ),
+            launch_arguments=[("gz_args", ["-r -v 4 ", world]), ("on_exit_shutdown", "True")],
+            condition=condition,
+        )
+        for world, condition in worlds
+    ]
     clock_bridge = Node(
         package="ros_gz_bridge",
         executable="parameter_bridge",
         arguments=["/clock@rosgraph_msgs/msg/Clock[ignition.msgs.Clock"],
         output="screen",
     )
-    nodes = [node for namespace in ARMS for node in arm_nodes(namespace, ar_model)]
+    wrist_cameras = LaunchConfiguration("wrist_cameras")
+    nodes = [node for namespace in ARMS for node in arm_nodes(namespace, ar_model, wrist_cameras)]
     return LaunchDescription(
         [
             DeclareLaunchArgument(
@@ -136,7 +156,19 @@ def generate_launch_description():
                 choices=["mk1", "mk2", "mk3"],
                 description="Model of AR4",
             ),
-            world_server,
+            DeclareLaunchArgument(
+                "scene_camera",
+                default_value="true",
+                choices=["true", "false"],
+                description="A camera that sees both arms (/scene_camera/image_raw)",
+            ),
+            DeclareLaunchArgument(
+                "wrist_cameras",
+                default_value="false",
+                choices=["true", "false"],
+                description="A camera on each arm's flange (/left/wrist_camera/image_raw, ...)",
+            ),
+            *world_servers,
             *nodes,
             clock_bridge,
         ]

@@ -6,8 +6,23 @@
     <choice value="mk2"/>
     <choice value="mk3"/>
   </arg>
+  <arg name="scene_camera" default="true"
+    description="A camera that sees both arms (/scene_camera/image_raw)">
+    <choice value="true"/>
+    <choice value="false"/>
+  </arg>
+  <arg name="wrist_cameras" default="false"
+    description="A camera on each arm's flange (/left/wrist_camera/image_raw, ...)">
+    <choice value="true"/>
+    <choice value="false"/>
+  </arg>
   <let name="controllers" value="$(find-pkg-share annin_ar4_driver)/config/controllers.yaml"/>
-  <include file="$(find-pkg-share ros_gz_sim)/launch/gz_sim.launch.py">
+  <!-- The scene camera is a sensor of the world file, so the argument picks the world. -->
+  <include file="$(find-pkg-share ros_gz_sim)/launch/gz_sim.launch.py" if="$(var scene_camera)">
+    <arg name="gz_args" value="-r -v 4 $(find-pkg-share annin_ar4_multi_arm)/worlds/dual_arm.world"/>
+    <arg name="on_exit_shutdown" value="True"/>
+  </include>
+  <include file="$(find-pkg-share ros_gz_sim)/launch/gz_sim.launch.py" unless="$(var scene_camera)">
     <arg name="gz_args" value="-r -v 4 $(find-pkg-share annin_ar4_gazebo)/worlds/empty.world"/>
     <arg name="on_exit_shutdown" value="True"/>
   </include>
@@ -15,7 +30,7 @@
   <group>
     <push_ros_namespace namespace="left"/>
     <node pkg="robot_state_publisher" exec="robot_state_publisher" output="both">
-      <param name="robot_description" value="$(command '$(find-exec xacro) $(find-pkg-share annin_ar4_description)/urdf/ar_gazebo.urdf.xacro ar_model:=$(var ar_model) namespace:=/left simulation_controllers:=$(var controllers)')"/>
+      <param name="robot_description" value="$(command '$(find-exec xacro) $(find-pkg-share annin_ar4_description)/urdf/ar_gazebo.urdf.xacro ar_model:=$(var ar_model) namespace:=/left wrist_camera:=$(var wrist_cameras) simulation_controllers:=$(var controllers)')"/>
       <param name="use_sim_time" value="true"/>
       <remap from="/tf" to="tf"/>
       <remap from="/tf_static" to="tf_static"/>
@@ -30,7 +45,7 @@
   <group>
     <push_ros_namespace namespace="right"/>
     <node pkg="robot_state_publisher" exec="robot_state_publisher" output="both">
-      <param name="robot_description" value="$(command '$(find-exec xacro) $(find-pkg-share annin_ar4_description)/urdf/ar_gazebo.urdf.xacro ar_model:=$(var ar_model) namespace:=/right simulation_controllers:=$(var controllers)')"/>
+      <param name="robot_description" value="$(command '$(find-exec xacro) $(find-pkg-share annin_ar4_description)/urdf/ar_gazebo.urdf.xacro ar_model:=$(var ar_model) namespace:=/right wrist_camera:=$(var wrist_cameras) simulation_controllers:=$(var controllers)')"/>
       <param name="use_sim_time" value="true"/>
       <remap from="/tf" to="tf"/>
       <remap from="/tf_static" to="tf_static"/>
