@@ -149,7 +149,7 @@ def test_images_of_other_encodings_become_rgb() -> None:
     mono = store.new("sensor_msgs/msg/Image", height=1, width=2, encoding="mono8", step=2,
                      data=np.array([7, 9], np.uint8))
     assert image_array(mono).tolist() == [[[7, 7, 7], [9, 9, 9]]]
-    with pytest.raises(DatasetError, match="'32FC1' is not supported; use one of rgb8"):
+    with pytest.raises(DatasetError, match="'32FC1' is not a colour picture; use one of rgb8"):
         image_array(store.new("sensor_msgs/msg/Image", encoding="32FC1"))
 
 

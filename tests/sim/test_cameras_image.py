@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ar4sim.cli._graph import CommandFailedError
-from ar4sim.cli.image import picture_of
 from ar4sim.msgs import default_store
+from ar4sim.msgs.images import ImageError, picture_of
 
 
 def _image(encoding: str, pixels: np.ndarray, step: int | None = None) -> object:
@@ -38,10 +37,10 @@ def test_depth_is_grey_near_bright_far_dark_nothing_black() -> None:
 
 
 def test_bad_images_say_what_is_wrong() -> None:
-    with pytest.raises(CommandFailedError, match="encoding 'yuv422' cannot be written; "
+    with pytest.raises(ImageError, match="encoding 'yuv422' cannot be read; "
                        "readable: rgb8, bgr8"):
         picture_of(_image("yuv422", np.zeros((1, 2, 2), np.uint8)))
     short = default_store().new("sensor_msgs/msg/Image", height=2, width=2, encoding="rgb8",
                                 step=6, data=np.zeros(5, np.uint8))
-    with pytest.raises(CommandFailedError, match="5 bytes do not hold 2 rows of 2 rgb8"):
+    with pytest.raises(ImageError, match="5 bytes do not hold 2 rows of 2 rgb8"):
         picture_of(short)

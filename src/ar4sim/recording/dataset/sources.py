@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from ar4sim.msgs.images import ImageError, rgb_of
 from ar4sim.recording.dataset.layout import DatasetError, check_key, names_for_arm
 
 ARM_JOINTS = tuple(f"joint_{i}" for i in range(1, 7))
@@ -115,27 +116,12 @@ def reference_vector(msg: Any) -> np.ndarray:
                            f"{list(msg.joint_names)}") from None
 
 
-_CHANNELS = {"rgb8": 3, "bgr8": 3, "rgba8": 4, "bgra8": 4, "mono8": 1}
-
-
 def image_array(msg: Any) -> np.ndarray:
-    """Return a sensor_msgs/Image as H x W x 3 uint8 RGB; DatasetError for other encodings."""
-    channels = _CHANNELS.get(msg.encoding)
-    if channels is None:
-        raise DatasetError(f"image encoding {msg.encoding!r} is not supported; use one of "
-                           f"{', '.join(_CHANNELS)}")
-    height, width, step = int(msg.height), int(msg.width), int(msg.step)
-    data = np.frombuffer(bytes(msg.data), np.uint8)
-    if step < width * channels or data.size < height * step:
-        raise DatasetError(f"image of {width}x{height} {msg.encoding} has step {step} and "
-                           f"{data.size} bytes: too few")
-    pixels = data[: height * step].reshape(height, step)[:, : width * channels]
-    pixels = pixels.reshape(height, width, channels)
-    if msg.encoding == "mono8":
-        return np.repeat(pixels, 3, axis=2)
-    if msg.encoding.startswith("bgr"):
-        pixels = pixels[:, :, 2::-1]
-    return np.ascontiguousarray(pixels[:, :, :3])
+    """Return a colour sensor_msgs/Image as H x W x 3 uint8 RGB; DatasetError for others."""
+    try:
+        return rgb_of(msg)
+    except ImageError as exc:
+        raise DatasetError(str(exc)) from None
 
 
 TRACK_DEPTH = 64
