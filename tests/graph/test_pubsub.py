@@ -165,9 +165,14 @@ def test_serialised_once_per_message_and_only_for_other_processes() -> None:
     class CountingStore(TypeStore):
         serialized = 0
 
-        def serialize(self, msg, name):
-            CountingStore.serialized += 1
-            return super().serialize(msg, name)
+        def encoder(self, name):
+            encode = super().encoder(name)
+
+            def counted(msg):
+                CountingStore.serialized += 1
+                return encode(msg)
+
+            return counted
 
     with Context(store=CountingStore()) as ctx:
         node = Node(ctx, "fanout")

@@ -30,6 +30,8 @@ class Publisher:
         self.topic_name = topic_name
         self.qos = qos.resolved()
         self._store = store
+        # Serializes this publisher's messages, faster while they keep their shape.
+        self._encode = store.encoder(msg_type)
         ctx = node.context
         self.key = data_key(
             ctx.domain_id, topic_name, store.dds_type_name(msg_type), store.type_hash(msg_type)
@@ -189,7 +191,7 @@ class Publisher:
         if self._cache is not None:
             self._cache.append(msg)
         if self._remote_matched:
-            payload = self._store.serialize(msg, self.msg_type)
+            payload = self._encode(msg)
             try:
                 self._zpub.put(payload, attachment=attachment.encode(next(self._seq), self.gid))
             except Exception as exc:  # the session closed under a publishing thread

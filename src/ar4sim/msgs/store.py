@@ -15,7 +15,7 @@ import functools
 import os
 import sys
 import threading
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -631,6 +631,20 @@ class TypeStore:
         return self._rb.types[name](**values)
 
     # -- CDR --------------------------------------------------------------------------------
+
+    def encoder(self, name: str) -> Callable[[Any], bytes]:
+        """Return a serializer of `name` for one publisher: `serialize`'s bytes, faster.
+
+        Faster while the messages keep their shape: names and lengths (see `cdr_template`).
+        """
+        from ar4sim.msgs.cdr_template import ShapeEncoder
+
+        self._message_name(name)
+        return ShapeEncoder(self, name)
+
+    def field_definitions(self) -> dict[str, Any]:
+        """Return rosbags' field definitions of every message type, by name."""
+        return self._rb.fielddefs
 
     def serialize(self, msg: Any, name: str) -> bytes:
         """Return ``msg`` as CDR little endian with its 4-byte header, the bytes rmw sends."""
