@@ -339,3 +339,34 @@ def test_raw_subscription_takes_another_process_bytes_undecoded(ctx: Context, pe
     assert ctx.store.deserialize(got[0], "std_msgs/msg/String").data.startswith("msg ")
     ack.publish(ctx.store.new("std_msgs/msg/String", data="ok"))
     assert "acked" in child.finish()
+
+
+def test_message_info_says_when_each_message_was_sent_and_received(ctx: Context, peer) -> None:
+    node = Node(ctx, "info_listener")
+    got: list[tuple[str, dict]] = []
+    node.create_subscription("std_msgs/msg/String", "/xchatter",
+                             lambda m, info: got.append((m.data, info)), 10, message_info=True)
+    ack = node.create_publisher("std_msgs/msg/String", "/xack", 10)
+    child = peer(CHILD_TALKER)
+    child.wait_line("ready")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    assert spin_until(executor, lambda: len(got) >= 3, 10.0)
+    ack.publish(ctx.store.new("std_msgs/msg/String", data="ok"))
+    assert "acked" in child.finish()
+    infos = [info for _, info in got]
+    # The talker's sequence numbers and send times (from each attachment), this side's count.
+    sequence = [info["publication_sequence_number"] for info in infos]
+    assert sequence == sorted(sequence) and len(set(sequence)) == len(sequence)
+    assert [info["reception_sequence_number"] for info in infos] == list(
+        range(1, len(infos) + 1))
+    for info in infos:
+        assert 0 <= info["received_timestamp"] - info["source_timestamp"] < 2_000_000_000
+    # A message published in this process is sent and received now.
+    local: list[dict] = []
+    node.create_subscription("std_msgs/msg/String", "/here", lambda m, info: local.append(info),
+                             10, message_info=True, direct=True)
+    before = time.time_ns()
+    node.create_publisher("std_msgs/msg/String", "/here", 10).publish(
+        ctx.store.new("std_msgs/msg/String", data="x"))
+    assert len(local) == 1 and local[0]["source_timestamp"] >= before

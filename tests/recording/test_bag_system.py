@@ -124,6 +124,11 @@ def test_bag_passes_an_independent_reader(system: System, recorded: Path) -> Non
     assert [q.durability.name for q in qos["/left/joint_states"]] == ["VOLATILE"]
     state = {"name": list(last_left.name), "position": list(last_left.position)}
     assert positions(state, ARM_JOINTS) == pytest.approx(LEFT_GOAL_POSITIONS, abs=0.02)
+    # publish_time is when the system sent each message (its attachment's stamp), log_time when
+    # the recorder got it: a little later, never long after on one machine.
+    lags = [(m.log_time_ns - m.publish_time_ns) / 1e9 for m in BagReader(recorded).messages()]
+    assert lags and min(lags) > -0.01 and sorted(lags)[len(lags) // 2] < 0.5
+    assert len(set(lags)) > 1  # two times read per message, not one written twice
 
 
 def test_killed_recorder_is_reindexed(system: System, tmp_path: Path) -> None:

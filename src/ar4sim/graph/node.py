@@ -234,13 +234,14 @@ class Node:
         self,
         msg_type: Any,
         topic: str,
-        callback: Callable[[Any], Any],
+        callback: Callable[..., Any],
         qos_profile: QoSProfile | int = 10,
         *,
         callback_group: CallbackGroup | None = None,
         form: type | None = None,
         direct: bool = False,
         raw: bool = False,
+        message_info: bool = False,
     ) -> Subscription:
         """Call `callback(msg)` (in the executor) for each message of `msg_type` on `topic`.
 
@@ -249,7 +250,9 @@ class Node:
         delivers the message (a publisher's of this process, or the transport's) instead of
         in the executor: for a short callback that guards its own state, it saves the hand-over
         to another thread. `raw`: `callback` gets the message's CDR bytes (with the
-        encapsulation header) instead of the message.
+        encapsulation header) instead of the message. `message_info`: `callback(msg, info)`,
+        `info` holding rclpy's MessageInfo keys (`source_timestamp` and `received_timestamp`
+        in ns since the epoch, `publication_sequence_number`, `reception_sequence_number`).
         """
         self._check_alive()
         subscription = Subscription(
@@ -262,6 +265,7 @@ class Node:
             direct=direct,
             form=form,
             raw=raw,
+            message_info=message_info,
         )
         self._track(subscription)
         return subscription

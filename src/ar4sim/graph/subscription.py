@@ -10,6 +10,7 @@ nothing is decoded, from this one the object is serialized once.
 from __future__ import annotations
 
 import collections
+import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -36,13 +37,14 @@ class Subscription:
         node: Node,
         msg_type: str,
         topic_name: str,
-        callback: Callable[[Any], Any],
+        callback: Callable[..., Any],
         qos: QoSProfile,
         callback_group: CallbackGroup,
         *,
         direct: bool = False,
         form: type | None = None,
         raw: bool = False,
+        message_info: bool = False,
     ) -> None:
         import zenoh
 
@@ -60,6 +62,9 @@ class Subscription:
         # class): a publisher of this process sending that class hands over a copy of its own.
         self.form = form
         self.raw = raw
+        # rclpy's MessageInfo as a second argument: when it was sent (the sender's clock, from
+        # the attachment), when it came, and both sequence numbers (a recorder's times).
+        self.message_info = message_info
         self._store = store
         self._dds_type = store.dds_type_name(msg_type)
         self._hash = store.type_hash(msg_type)
@@ -107,8 +112,11 @@ class Subscription:
 
     # -- arrival (any thread; never raises) -----------------------------------------------------
 
-    def _enqueue(self, msg: Any) -> None:
+    def _enqueue(self, msg: Any, info: dict[str, int] | None = None) -> None:
         self.received_count += 1
+        if self.message_info:
+            self._enqueue_with_info(msg, info)
+            return
         if self._direct:
             try:
                 self.callback(msg)
@@ -116,6 +124,21 @@ class Subscription:
                 self.node.get_logger().error(f"callback of {self.topic_name} raised", exc_info=True)
             return
         self._queue.append(msg)
+        self.node._notify(self)
+
+    def _enqueue_with_info(self, msg: Any, info: dict[str, int] | None) -> None:
+        if info is None:  # from this process: sent just now
+            now = time.time_ns()
+            info = {"source_timestamp": now, "received_timestamp": now,
+                    "publication_sequence_number": 0}
+        info["reception_sequence_number"] = self.received_count
+        if self._direct:
+            try:
+                self.callback(msg, info)
+            except Exception:
+                self.node.get_logger().error(f"callback of {self.topic_name} raised", exc_info=True)
+            return
+        self._queue.append((msg, info))
         self.node._notify(self)
 
     def _deliver_form(self, msg: Any) -> None:
@@ -135,11 +158,14 @@ class Subscription:
                 dds_type, _ = type_of_key(key)
                 self._type_mismatch(ros_type_name(dds_type), "another process")
                 return
-            if self.qos.transient_local:
+            meta = None
+            if self.qos.transient_local or self.message_info:
                 att = sample.attachment
                 meta = attachment.Attachment.decode(att.to_bytes()) if att is not None else None
-                if meta is not None and meta.source_gid in self._local_gids:
-                    return  # already delivered as an object
+            if self.qos.transient_local and meta is not None and (
+                meta.source_gid in self._local_gids
+            ):
+                return  # already delivered as an object
             data = sample.payload.to_bytes()
             msg = data if self.raw else self._store.deserialize(data, self.msg_type)
         except Exception as exc:
@@ -149,6 +175,14 @@ class Subscription:
                     f"dropped a malformed {self.msg_type} sample on {self.topic_name} "
                     f"({self.dropped_malformed} so far): {exc}"
                 )
+            return
+        if self.message_info:
+            now = time.time_ns()
+            self._enqueue(msg, {
+                "source_timestamp": meta.source_timestamp_ns if meta is not None else now,
+                "received_timestamp": now,
+                "publication_sequence_number": meta.sequence_number if meta is not None else 0,
+            })
             return
         self._enqueue(msg)
 
@@ -169,6 +203,9 @@ class Subscription:
         except IndexError:
             return None
         callback = self.callback
+        if self.message_info:
+            item, info = msg
+            return lambda: callback(item, info)
         return lambda: callback(msg)
 
     def _pending(self) -> int:

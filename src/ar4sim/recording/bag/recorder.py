@@ -82,7 +82,7 @@ class Recorder:
         self.use_sim_time = use_sim_time
         self.poll_s = poll_s
         self.node: Node = Node(context, node_name, start_parameter_services=False)
-        self._queue: collections.deque[tuple[str, bytes, int]] = collections.deque()
+        self._queue: collections.deque[tuple[str, bytes, int, int]] = collections.deque()
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._subscriptions: dict[str, Any] = {}
@@ -142,7 +142,7 @@ class Recorder:
                 self.writer.add_topic(name, msg_type, [offer_of(o) for o in offers])
             self._subscriptions[name] = self.node.create_subscription(
                 msg_type, name, functools.partial(self._arrived, name), qos,
-                raw=True, direct=True,
+                raw=True, direct=True, message_info=True,
             )
             self.node.get_logger().info(f"Subscribed to topic '{name}'")
             new.append(name)
@@ -153,7 +153,7 @@ class Recorder:
     def _on_clock(self, msg: Any) -> None:
         self._sim_ns = msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
 
-    def _arrived(self, topic: str, data: bytes) -> None:
+    def _arrived(self, topic: str, data: bytes, info: dict[str, int]) -> None:
         self.received += 1
         if self.use_sim_time:
             stamp = self._sim_ns
@@ -161,11 +161,11 @@ class Recorder:
                 self.before_clock += 1
                 return
         else:
-            stamp = time.time_ns()
+            stamp = info["received_timestamp"]
         if len(self._queue) >= MAX_QUEUED:
             self.dropped += 1
             return
-        self._queue.append((topic, data, stamp))
+        self._queue.append((topic, data, stamp, info["source_timestamp"]))
 
     # -- threads -----------------------------------------------------------------------------
 
@@ -194,12 +194,12 @@ class Recorder:
         queue = self._queue
         with self._lock:
             while queue:
-                topic, data, stamp = queue.popleft()
+                topic, data, stamp, sent = queue.popleft()
                 # Receive times taken on several transport threads can cross by microseconds;
                 # readers want them non-decreasing.
                 stamp = max(stamp, self._last_log_ns)
                 self._last_log_ns = stamp
-                self.writer.write(topic, data, stamp)
+                self.writer.write(topic, data, stamp, sent)
                 count += 1
         self.written += count
         return count
