@@ -78,6 +78,7 @@ def test_publish_subscribe_converts_and_checks_the_type(context, executor) -> No
     assert isinstance(raw[0], bytes) and b"hello" in raw[0]
     with pytest.raises(TypeError, match="Expected"):
         publisher.publish("hello")
+
     assert publisher.topic_name == "/chatter"
     assert [p.topic_name for p in talker.publishers] == ["/chatter"]
     assert talker.count_subscribers("chatter") >= 1 or spin_until(
@@ -402,3 +403,22 @@ def test_talker_in_another_process(context, executor) -> None:
     finally:
         process.terminate()
         process.wait(5)
+
+
+def test_a_callback_of_two_parameters_gets_the_message_info(context, executor) -> None:
+    talker, listener = Node("talker", context=context), Node("listener", context=context)
+    executor.add_node(talker)
+    executor.add_node(listener)
+    seen: list = []
+
+    def with_info(msg, info):
+        seen.append((msg.data, info))
+
+    listener.create_subscription(String, "chatter", with_info, 10)
+    talker.create_publisher(String, "chatter", 10).publish(String(data="hi"))
+    assert spin_until(executor, lambda: seen)
+    data, info = seen[0]
+    assert data == "hi"
+    assert set(info) == {"source_timestamp", "received_timestamp",
+                         "publication_sequence_number", "reception_sequence_number"}
+    assert info["received_timestamp"] >= info["source_timestamp"] > 0

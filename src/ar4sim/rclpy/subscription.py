@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -35,19 +36,23 @@ class Subscription:
         self._graph_node = graph_node
         # Looked up once: every message from the store converts.
         self._from_store = from_store_function(msg_type)
+        # As rclpy: a callback of two parameters gets the MessageInfo dict as its second.
+        self._with_info = _takes_two(callback)
         self._subscription: GraphSubscription = graph_node.create_subscription(
             _type_name(msg_type), topic, self._on_message, qos_profile._to_graph(),
             callback_group=callback_group, form=None if raw else msg_type, raw=raw,
+            message_info=self._with_info,
         )  # fmt: skip
 
-    def _on_message(self, msg: Any) -> None:
+    def _on_message(self, msg: Any, info: dict[str, int] | None = None) -> None:
         if self.raw:
             arg: Any = msg  # the graph's raw subscription hands over the CDR bytes
         elif msg.__class__ is self.msg_type:
             arg = msg  # a copy a publisher of this layer and process made for this subscription
         else:
             arg = self._from_store(msg)
-        run_user_callback(self._graph_node, self.__callback, (arg,), self.callback_group)
+        args = (arg,) if info is None else (arg, info)
+        run_user_callback(self._graph_node, self.__callback, args, self.callback_group)
 
     def _check(self) -> GraphSubscription:
         if self._destroyed:
@@ -93,3 +98,10 @@ def _type_name(interface: Any) -> str:
     from ar4sim.rclpy.impl.convert import type_name_of
 
     return type_name_of(interface)
+
+
+def _takes_two(callback: Callable[..., Any]) -> bool:
+    try:
+        return len(inspect.signature(callback).parameters) == 2
+    except (TypeError, ValueError):  # a builtin without a signature takes the message only
+        return False
