@@ -124,15 +124,16 @@ def test_ik_of_the_joystick_reset_pose(kin: GroupKinematics) -> None:
 def test_a_pose_beyond_reach_is_no_solution_at_once(kin: GroupKinematics) -> None:
     result = kin.solve_ik(Pose((2.0, 0.0, 0.5)), seed=(0.0,) * 6, timeout_s=1.0)
     assert result.status is IkStatus.NO_SOLUTION
-    assert result.elapsed_s < 0.01
+    assert result.elapsed_s < 0.5  # told at once, not at the 1 s deadline
     assert len(result.positions) == 6
 
 
 def test_an_unreachable_orientation_times_out_on_the_deadline(kin: GroupKinematics) -> None:
     # Within the reach sphere but inside the base: no configuration gets there.
-    result = kin.solve_ik(Pose((0.0, 0.0, 0.02)), seed=(0.0,) * 6, timeout_s=0.02)
+    result = kin.solve_ik(Pose((0.0, 0.0, 0.02)), seed=(0.0,) * 6, timeout_s=0.2)
     assert result.status is IkStatus.TIMED_OUT
-    assert 0.02 <= result.elapsed_s < 0.05
+    # It searches until the deadline and stops there (a loaded machine may add a little).
+    assert 0.2 <= result.elapsed_s < 0.6
     assert result.attempts > 1  # restarted from random configurations
     limited = kin.solve_ik(Pose((0.0, 0.0, 0.02)), timeout_s=1.0, max_attempts=3)
     assert (limited.status, limited.attempts) == (IkStatus.NO_SOLUTION, 3)

@@ -37,6 +37,7 @@ VERBS: tuple[str, ...] = (
     "demo",
     "bag",
     "dataset",
+    "ar4_emulator",
 )
 
 # Verbs whose standard output is not guarded: a launch routes its own output (its processes'

@@ -512,10 +512,20 @@ class ControllerManager:
 
     def _stop_users_of(self, components: list[str], time_s: float) -> list[str]:
         rm = self.resource_manager
+        for component in rm.components():
+            if component.info.name in components:
+                self.logger.error("hardware component '%s' failed and is now %s: %s",
+                                  component.info.name, component.state.label,
+                                  component.last_error)
         stopped = []
         for record in self._controllers.values():
-            if record.state is LifecycleState.ACTIVE and any(
-                rm.component_of_command(c) in components for c in record.claimed
+            if record.state is not LifecycleState.ACTIVE:
+                continue
+            # as ros2_control: every controller using the component's interfaces, commands or
+            # states (so the joint_state_broadcaster too), is deactivated
+            states = [s.name for s in record.controller.state_interfaces]
+            if any(rm.component_of_command(c) in components for c in record.claimed) or any(
+                rm.component_of_state(s) in components for s in states
             ):
                 self._fail(record, time_s, f"hardware failed: {components}")
                 stopped.append(record.name)

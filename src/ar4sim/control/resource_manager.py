@@ -48,8 +48,14 @@ def _call_hook(component: HardwareComponent, hook: str) -> tuple[bool, str]:
     except Exception as exc:  # a component's bug must not take the manager down
         return False, f"{hook} raised {type(exc).__name__}: {exc}"
     if result is not CallbackReturn.SUCCESS:
-        return False, f"{hook} returned {getattr(result, 'name', result)}"
+        return False, f"{hook} returned {getattr(result, 'name', result)}" + _reason(component)
     return True, ""
+
+
+def _reason(component: HardwareComponent) -> str:
+    """Return ': <why>' when the component says why it failed (its `last_error`), else ''."""
+    why = getattr(component, "last_error", "")
+    return f": {why}" if isinstance(why, str) and why else ""
 
 
 class ResourceManager:
@@ -88,14 +94,29 @@ class ResourceManager:
             factories.update(hardware or {})
             infos = parse_control_resources(robot_description)
             self.joint_limits = parse_joint_limits(robot_description)
-            for info in infos:
-                self._add(info, create_component(info.plugin_name, factories))
+            try:
+                for info in infos:
+                    self._add(info, create_component(info.plugin_name, factories))
+            except Exception:
+                # the description is refused as a whole: release what was already built (an
+                # open serial port, a running arm) instead of leaving it half up
+                self._discard_all()
+                raise
             self.robot_description = robot_description
             wanted = dict(initial_states or {})
             for name in self._records:
                 target = wanted.get(name, LifecycleState.ACTIVE)
                 if target is not LifecycleState.UNCONFIGURED:
                     self.set_component_state(name, target)
+
+    def _discard_all(self) -> None:
+        for record in self._records.values():
+            _call_hook(record.component, "on_shutdown")
+        self._records.clear()
+        self._state.clear()
+        self._command.clear()
+        self._owner.clear()
+        self._limits.clear()
 
     def add_component(self, info: HardwareInfo, component: HardwareComponent,
                       state: LifecycleState = LifecycleState.ACTIVE) -> None:
@@ -254,6 +275,13 @@ class ResourceManager:
         """Return the component records, in description order."""
         return list(self._records.values())
 
+    def component_of_state(self, name: str) -> str:
+        """Return the name of the component that exports state interface `name`."""
+        for rec in self._records.values():
+            if name in rec.state_interfaces:
+                return rec.info.name
+        return ""
+
     def component_of_command(self, name: str) -> str:
         """Return the name of the component that exports command interface `name`."""
         return self._owner.get(name, "")
@@ -277,14 +305,22 @@ class ResourceManager:
         for record in self._records.values():
             if record.state not in allowed:
                 continue
+            raised = ""
             try:
                 result = getattr(record.component, what)(time_s, period_s)
             except Exception as exc:  # the loop goes on; the component is taken down
                 result = ReturnType.ERROR
-                record.last_error = f"{what} raised {type(exc).__name__}: {exc}"
+                raised = f"{what} raised {type(exc).__name__}: {exc}"
             if result is not ReturnType.OK:
-                record.last_error = record.last_error or f"{what} returned {result}"
-                record.state = LifecycleState.UNCONFIGURED
+                # the component's own word on why (`last_error`), if it keeps one
+                said = _reason(record.component).removeprefix(": ")
+                record.last_error = raised or said or f"{what} returned {result}"
+                # as ros2_control: on_error runs; SUCCESS leaves the component unconfigured
+                # (recoverable by activating it again), anything else finalizes it
+                ok, why = _call_hook(record.component, "on_error")
+                record.state = LifecycleState.UNCONFIGURED if ok else LifecycleState.FINALIZED
+                if not ok:
+                    record.last_error += f"; {why}"
                 failed.append(record.info.name)
         return failed
 
@@ -300,5 +336,5 @@ def _call_hook_init(component: HardwareComponent, info: HardwareInfo) -> tuple[b
     except Exception as exc:
         return False, f"on_init raised {type(exc).__name__}: {exc}"
     if result is not CallbackReturn.SUCCESS:
-        return False, f"on_init returned {getattr(result, 'name', result)}"
+        return False, f"on_init returned {getattr(result, 'name', result)}" + _reason(component)
     return True, ""

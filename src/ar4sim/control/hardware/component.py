@@ -54,6 +54,10 @@ class HardwareComponent(ABC):
         """Undo `on_configure`."""
         return CallbackReturn.SUCCESS
 
+    def on_error(self) -> CallbackReturn:
+        """Make the hardware safe after a failed `read`/`write`; SUCCESS leaves it unconfigured."""
+        return CallbackReturn.SUCCESS
+
     def on_shutdown(self) -> CallbackReturn:
         """Release everything before the component is destroyed."""
         return CallbackReturn.SUCCESS

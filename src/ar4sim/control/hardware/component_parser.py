@@ -206,6 +206,7 @@ def parse_control_resources(urdf: str) -> list[HardwareInfo]:
                 gpios=tuple(_component(e, name) for e in tag.findall("gpio")),
                 mimic_joints=_mimics(joints, urdf_limits, name),
                 is_async=tag.get("is_async", "false").lower() == "true",
+                original_xml=urdf,
             )
         )
     names = [i.name for i in infos]

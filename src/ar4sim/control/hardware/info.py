@@ -52,6 +52,9 @@ class HardwareInfo:
     gpios: tuple[ComponentInfo, ...] = ()
     mimic_joints: tuple[MimicJoint, ...] = ()
     is_async: bool = False
+    # The whole URDF the tag came from (ros2_control's `original_xml`): components that need
+    # more than their own tag, such as a joint's `<limit>`, read it from here.
+    original_xml: str = field(default="", repr=False, compare=False)
 
     @property
     def tf_prefix(self) -> str:

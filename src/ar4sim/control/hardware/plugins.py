@@ -13,9 +13,26 @@ HardwareFactory = Callable[[], HardwareComponent]
 MOCK_GENERIC_SYSTEM = "mock_components/GenericSystem"
 
 
+AR4_ARM = "annin_ar4_driver/ARHardwareInterface"
+AR4_GRIPPER = "annin_ar4_driver/ARServoGripperHWInterface"
+
+
+def _ar4_arm() -> HardwareComponent:
+    # imported on use: the real-arm drivers pull in pyserial, which nothing else needs
+    from ar4sim.control.hardware.ar4.arm import ARHardwareInterface
+
+    return ARHardwareInterface()
+
+
+def _ar4_gripper() -> HardwareComponent:
+    from ar4sim.control.hardware.ar4.gripper import ARServoGripperHWInterface
+
+    return ARServoGripperHWInterface()
+
+
 def builtin_hardware() -> dict[str, HardwareFactory]:
-    """Return the plugins that need no simulator: the mock generic system."""
-    return {MOCK_GENERIC_SYSTEM: GenericSystem}
+    """Return the plugins that need no simulator: the mock system and the real AR4 drivers."""
+    return {MOCK_GENERIC_SYSTEM: GenericSystem, AR4_ARM: _ar4_arm, AR4_GRIPPER: _ar4_gripper}
 
 
 def create_component(plugin_name: str, factories: Mapping[str, HardwareFactory]) -> (

@@ -30,8 +30,8 @@
   <xacro:if value="$(arg include_gripper)">
     <xacro:ar_gripper tf_prefix="$(arg tf_prefix)" parent="$(arg tf_prefix)ee_link"
       mesh_dir="$(arg mesh_dir)" mesh_format="$(arg mesh_format)"/>
-    <xacro:ar_gripper_ros2_control name="ARGripper"
-      plugin_name="annin_ar4_driver/ARGripperHardwareInterface"
+    <xacro:ar_gripper_ros2_control name="ar_servo_gripper"
+      plugin_name="annin_ar4_driver/ARServoGripperHWInterface"
       serial_port="$(arg arduino_serial_port)" tf_prefix="$(arg tf_prefix)"/>
   </xacro:if>
 </robot>

@@ -1,0 +1,1 @@
+"""The Annin AR4 real-arm drivers: Teensy arm and Nano gripper links, components and guard."""
