@@ -60,6 +60,8 @@ def test_spawner_brings_controllers_up_and_cli_lists_them(ctx, manager, capsys):
 
     def on_js(msg):
         seen["names"] = list(msg.name)
+        seen["stamp"] = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        seen["received"] = time.time()
         got.set()
 
     listener.create_subscription("sensor_msgs/msg/JointState", "/left/joint_states", on_js, 10)
@@ -73,6 +75,9 @@ def test_spawner_brings_controllers_up_and_cli_lists_them(ctx, manager, capsys):
     while not got.is_set() and time.monotonic() < deadline:
         ex.spin_once(0.05)
     assert "joint_1" in seen.get("names", [])
+    # On the wall clock the manager's time is ROS time, as ros2_control_node's now(): the
+    # stamps are the system clock's, not seconds since the manager started.
+    assert abs(seen["received"] - seen["stamp"]) < 5.0
     # the position group is active and claims the arm's position commands
     record = manager.manager.get("arm_position")
     assert record.state.label == "active" and "joint_1/position" in record.claimed

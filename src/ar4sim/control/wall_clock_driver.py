@@ -9,7 +9,13 @@ from ar4sim.control.controller_manager import ControllerManager
 
 
 class WallClockDriver:
-    """A thread that calls `manager.cycle` every period on the monotonic clock."""
+    """A thread that calls `manager.cycle` every period on the monotonic clock.
+
+    Each cycle's time is ROS time on the system clock (seconds since the epoch), as
+    ros2_control_node passes `now()`: the messages its controllers stamp (joint states,
+    controller states) then line up with every other node's clock and with tf. The period is
+    measured on the monotonic clock, so a change of the system clock does not distort it.
+    """
 
     def __init__(self, manager: ControllerManager) -> None:
         self.manager = manager
@@ -38,7 +44,7 @@ class WallClockDriver:
         tick = 0
         while not self._stop.is_set():
             now = time.monotonic()
-            self.manager.cycle(now - start, now - last if tick else period)
+            self.manager.cycle(time.time(), now - last if tick else period)
             last = now
             tick += 1
             self._stop.wait(max(0.0, start + tick * period - time.monotonic()))
