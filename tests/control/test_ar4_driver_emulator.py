@@ -182,7 +182,7 @@ def test_estop_is_a_hardware_error_that_stops_the_controllers_until_reset(rig, c
     assert rig.state("joint_state_broadcaster") == "inactive"
     assert rig.state("jaw") == "active"
     text = caplog.text
-    assert "Hardware in EStop state" in text and "reset_estop.sh mk3" in text
+    assert "Hardware in EStop state" in text and "set_hardware_component_state mk3 active" in text
     assert "hardware component 'mk3' failed and is now unconfigured: e-stop pressed" in text
     # while the button is held, re-activation (reset_estop.sh) is refused
     assert rig.rm.set_component_state("mk3", LifecycleState.ACTIVE) is LifecycleState.INACTIVE

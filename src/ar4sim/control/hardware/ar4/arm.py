@@ -552,9 +552,12 @@ class ARHardwareInterface(HardwareComponent):
         if latched:
             if not self.estopped:
                 self.guard.on_estop()
+                # Upstream's words, then what does it here (there is no reset_estop.sh).
                 self.log("warn", f"Hardware in EStop state. To reset the EStop reactivate the "
-                                 f"hardware component using 'ros2 run annin_ar4_driver "
-                                 f"reset_estop.sh {self.name}'.")
+                                 f"hardware component: release the button, then `ar4sim control "
+                                 f"set_hardware_component_state {self.name} active` and `ar4sim "
+                                 f"control switch_controllers --activate "
+                                 f"joint_trajectory_controller joint_state_broadcaster`.")
             self.estopped = True
             self.last_error = "e-stop pressed"
             return ReturnType.ERROR
