@@ -27,42 +27,22 @@ from typing import Any
 
 import mujoco
 
-from ar4sim.description.xacro import process_xacro
+import rtf  # siblings; `python bench/camera.py` puts bench/ first
 from ar4sim.graph import Context, MultiThreadedExecutor, Node
-from ar4sim.packages.index import get_package_share_directory
 from ar4sim.sim.camera_server import SensorRenderer, render_model
-from ar4sim.sim.pose import Pose
-from ar4sim.sim.ros2_control_plugin import attach_controller_manager, find_plugin
 from ar4sim.sim.world import World
 from ar4sim.sim.world_server import WorldServer
-from startup import isolate_graph  # siblings; `python bench/camera.py` puts bench/ first
+from startup import isolate_graph
 
 ROUNDS = int(os.environ.get("BENCH_ROUNDS", "5"))
 WINDOW_S = float(os.environ.get("BENCH_WINDOW_S", "2"))
 RENDER_S = float(os.environ.get("BENCH_RENDER_S", "3"))
-CONTROLLERS = ("joint_state_broadcaster", "joint_trajectory_controller", "gripper_controller")
 SCENE_TOPIC = "/scene_camera/image_raw"
 
 
 def build_world() -> World:
-    share = get_package_share_directory
-    controllers = str(share("annin_ar4_driver") / "config" / "controllers.yaml")
-    world = World.from_file(share("annin_ar4_multi_arm") / "worlds" / "dual_arm.world",
-                            environ={"AR4SIM_RTF": "0"})
-    for namespace, x in (("/left", -0.5), ("/right", 0.5)):
-        urdf = process_xacro(
-            share("annin_ar4_description") / "urdf" / "ar_gazebo.urdf.xacro",
-            {"ar_model": "mk3", "namespace": namespace, "simulation_controllers": controllers,
-             "wrist_camera": "true"},
-        )
-        model = world.spawn_urdf(f"{namespace}_arm", urdf, Pose((x, 0.0, 0.0)))
-        config = find_plugin(urdf)
-        assert config is not None
-        robot = attach_controller_manager(world, model, urdf, config)
-        for name in CONTROLLERS:
-            robot.manager.load_controller(name)
-            robot.manager.configure_controller(name)
-        assert robot.manager.switch_controllers(list(CONTROLLERS), [], 2).ok
+    # The shipped dual-arm world (its scene camera) with a wrist camera per arm.
+    world, _ = rtf.build_world(("annin_ar4_multi_arm", "dual_arm.world"), {"wrist_camera": "true"})
     return world
 
 

@@ -54,16 +54,19 @@ CONTROLLERS = ("joint_state_broadcaster", "joint_trajectory_controller", "grippe
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 
 
-def build_world() -> tuple[World, list[RobotControl]]:
+def build_world(world_file: tuple[str, str] = ("annin_ar4_gazebo", "empty.world"),
+                xacro_args: dict[str, str] | None = None) -> tuple[World, list[RobotControl]]:
+    """Return the two arms' world (package, file) with their managers, controllers active."""
     share = get_package_share_directory
     controllers = str(share("annin_ar4_driver") / "config" / "controllers.yaml")
-    world = World.from_file(share("annin_ar4_gazebo") / "worlds" / "empty.world",
+    world = World.from_file(share(world_file[0]) / "worlds" / world_file[1],
                             environ={"AR4SIM_RTF": "0"})
     robots = []
     for namespace, x in (("/left", -0.5), ("/right", 0.5)):
         urdf = process_xacro(
             share("annin_ar4_description") / "urdf" / "ar_gazebo.urdf.xacro",
-            {"ar_model": "mk3", "namespace": namespace, "simulation_controllers": controllers},
+            {"ar_model": "mk3", "namespace": namespace, "simulation_controllers": controllers,
+             **(xacro_args or {})},
         )
         model = world.spawn_urdf(f"{namespace}_arm", urdf, Pose((x, 0.0, 0.0)))
         config = find_plugin(urdf)
