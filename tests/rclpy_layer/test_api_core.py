@@ -84,6 +84,8 @@ def test_publish_subscribe_converts_and_checks_the_type(context, executor) -> No
     assert talker.count_subscribers("chatter") >= 1 or spin_until(
         executor, lambda: talker.count_subscribers("chatter") >= 1
     )
+    # The graph learns of endpoints from their tokens, in this process too: allow it a moment.
+    assert spin_until(executor, lambda: talker.get_publishers_info_by_topic("chatter"))
     infos = talker.get_publishers_info_by_topic("chatter")
     assert [(i.node_name, i.topic_type) for i in infos] == [("talker", "std_msgs/msg/String")]
 

@@ -57,6 +57,12 @@ def _node(ctx: Context, name: str) -> str:
     full = _graph.absolute_name(name, "node")
     known = lifecycle_nodes(ctx, include_hidden=True)
     if full not in known:
+        # A loaded machine may not have told this process of the node's services yet: give
+        # discovery its time before calling the name unknown (and the known ones complete).
+        ctx.graph.wait_for(lambda _g: full in lifecycle_nodes(ctx, include_hidden=True),
+                           _graph.DISCOVERY_WAIT_S)
+        known = lifecycle_nodes(ctx, include_hidden=True)
+    if full not in known:
         unknown = f"node '{full}' is not a managed node here"
         raise CommandFailedError(_graph.unknown_name_text(unknown, full, known, _HINT))
     return full
