@@ -60,6 +60,9 @@ BUILTIN: tuple[Executable, ...] = (
     Executable("annin_ar4_joystick_servo", "joystick_servo.py",
                "ar4sim.nodes.annin_ar4_joystick_servo.joystick_servo:main",
                description="a gamepad's /joy drives one arm at a time through servo_node"),
+    Executable("annin_ar4_driver", "twin_follower",
+               "ar4sim.nodes.annin_ar4_driver.twin_follower:main",
+               description="a simulated AR4 twin follows the real arm's measured joint states"),
 )
 
 

@@ -78,7 +78,14 @@ class NanoLink:
         return reply
 
     def _done(self, command: str) -> None:
+        resyncing = self._resync
         reply = self.exchange(command)
+        if reply.strip() != "Done" and resyncing:
+            # The reply of the command that timed out can land just after the flush, so it reads
+            # as this one's; only 'Done' answers this command, so one more line may be ours.
+            later = self.line.read_line(time.monotonic() + self.reply_timeout_s)
+            if later is not None:
+                reply = later
         if reply.strip() != "Done":
             self._resync = True
             raise LinkError(f"the Nano answered {reply!r} to {command.strip()!r}, expected 'Done'")

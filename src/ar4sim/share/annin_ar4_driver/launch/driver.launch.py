@@ -7,9 +7,13 @@ start the trajectory controller, the gripper controller (with the gripper) and t
 broadcaster on /controller_manager, patient for 120 s because calibration runs first.
 Besides upstream's arguments, `guard` and `assume_calibrated` reach the arm's guard; both are
 safe by default and only their exact sentences switch a check off.
+`sim_twin:=True` also starts `sim_twin.launch.py` in a process of its own: a simulated AR4 under
+`/twin` whose joints follow the measured `/joint_states`, for a viewer to show beside the arm.
 """
 
-from launch.actions import DeclareLaunchArgument
+import sys
+
+from launch.actions import DeclareLaunchArgument, ExecuteProcess
 from launch.conditions import IfCondition
 from launch.substitutions import (
     Command,
@@ -87,4 +91,15 @@ def generate_launch_description():
         spawner("joint_trajectory_controller"),
         spawner("gripper_controller", IfCondition(include_gripper)),
         spawner("joint_state_broadcaster"),
+        DeclareLaunchArgument("sim_twin", default_value="False", choices=["True", "False"],
+                              description="Also run a simulated AR4 (namespace /twin) that "
+                                          "follows the measured joints, for the viewer"),
+        # Its own OS process: the twin's physics and follower never take the interpreter from
+        # the control loop above; it only reads /joint_states.
+        ExecuteProcess(
+            cmd=[sys.executable, "-m", "ar4sim", "launch", "annin_ar4_driver",
+                 "sim_twin.launch.py", ["ar_model:=", ar_model], ["tf_prefix:=", tf_prefix],
+                 ["include_gripper:=", include_gripper]],
+            name="sim_twin", output="screen",
+            condition=IfCondition(LaunchConfiguration("sim_twin"))),
     ])

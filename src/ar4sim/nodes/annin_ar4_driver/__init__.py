@@ -1,0 +1,1 @@
+"""`annin_ar4_driver`'s nodes: the simulated twin that follows the real arm."""
