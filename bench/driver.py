@@ -7,7 +7,9 @@ wave on all six joints (peak 0.31 rad/s, accelerations inside the guard's 0.5236
 the matching position reference, as the trajectory controller writes both. Prints one JSON
 line: cycle_ms_p50/p99/max (read + write wall time), missed_cycles (periods that started late
 by a whole period or more), guard_us_p50/p99 (the guard's check inside write()), refusals and
-clips, and how far the emulated joints moved.
+clips, and how far the emulated joints moved. Before it, the figure a user meets: the shipped
+`driver.launch.py` against the emulator, its cycle period read from another process
+(`launch_period_ms_p50/p99`, `launch_missed_cycles`).
 
     python bench/driver.py [--seconds 10] [--model mk3] [--rate 60]
 """
@@ -181,6 +183,50 @@ def run(seconds: float, model: str, rate_hz: float, calibration_scale: float) ->
     }
 
 
+def shipped_launch(seconds: float, model: str, rate_hz: float,
+                   calibration_scale: float) -> dict[str, Any]:
+    """Measure `driver.launch.py` as a user runs it: the manager's cycle from another process.
+
+    The emulator (its own process) and `ar4sim launch annin_ar4_driver driver.launch.py` (its
+    own process, calibrating first); this process subscribes to /joint_states while the arm
+    holds and reads the cycle from the broadcaster's stamps (the manager's time of each
+    cycle): the period p50/p99 and the cycles missed (a period over 1.5 of the nominal one).
+    """
+    from ar4sim.graph import Context, Node
+    from startup import isolate_graph  # siblings; `python bench/driver.py` puts bench/ first
+    from system_rig import Launch
+
+    isolate_graph()
+    stamps: list[float] = []
+    with emulator(model, calibration_scale) as device, Launch(
+        ["annin_ar4_driver", "driver.launch.py", f"serial_port:={device}",
+         "include_gripper:=False", "calibrate:=True", f"ar_model:={model}"],
+        real_time_factor=None,
+    ) as launch:
+        ready_s = launch.wait_ready(120.0)
+        with Context() as context:
+            node = Node(context, "driver_bench")
+            node.create_subscription(
+                "sensor_msgs/msg/JointState", "/joint_states",
+                lambda m: stamps.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9),
+                100, direct=True)
+            time.sleep(1.0)  # discovery, and the first messages
+            stamps.clear()
+            time.sleep(seconds)
+    periods = [(b - a) * 1000 for a, b in zip(stamps, stamps[1:], strict=False)]
+    if not periods:
+        raise RuntimeError("no /joint_states from the launched driver")
+    nominal_ms = 1000 / rate_hz
+    return {
+        "launch_ready_s": round(ready_s, 2),
+        "launch_cycles": len(stamps),
+        "launch_period_ms_p50": round(statistics.median(periods), 3),
+        "launch_period_ms_p99": round(percentile(periods, 0.99), 3),
+        "launch_missed_cycles": sum(max(0, round(p / nominal_ms) - 1) for p in periods
+                                    if p > 1.5 * nominal_ms),
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     """Parse the arguments, run the bench and print its JSON line."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -192,7 +238,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if not (args.seconds > 0 and args.rate > 0 and args.calibration_scale > 0):
         parser.error("--seconds, --rate and --calibration-scale must be > 0")
-    print(json.dumps(run(args.seconds, args.model, args.rate, args.calibration_scale)))
+    # The shipped launch as a user runs it, then the reduced figure: the component's own
+    # read/write timed in this process, with the guard's share.
+    line = shipped_launch(args.seconds, args.model, args.rate, args.calibration_scale)
+    line.update(run(args.seconds, args.model, args.rate, args.calibration_scale))
+    print(json.dumps(line))
     return 0
 
 
