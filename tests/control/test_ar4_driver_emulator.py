@@ -52,7 +52,7 @@ def driver_urdf(emu: Emulator, **args: str) -> str:
 
 def arm_urdf_deg(emu: Emulator) -> list[float]:
     """The emulator's joints in URDF degrees."""
-    return [d + o for d, o in zip(emu.joint_degrees(), MK3_OFFSETS, strict=True)]
+    return [math.degrees(q) for q in emu.urdf_joint_radians()]
 
 
 def wait_for(condition, timeout_s: float, what: str) -> None:

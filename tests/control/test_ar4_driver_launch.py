@@ -8,7 +8,6 @@ second terminal would, and are judged on the emulator's own joints and servo.
 
 from __future__ import annotations
 
-import math
 import re
 import time
 from collections.abc import Iterator
@@ -19,7 +18,6 @@ import pytest
 from ar4sim.emulator import Emulator, EmulatorOptions
 from system.rig import System, controller_states, graph_env, positions, wait_until
 
-MK3_OFFSETS = [170.0, -42.0, -89.0, -180.0, -105.0, -180.0]
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 GOAL = [0.4, 0.2, -0.3, 0.3, 0.5, -0.2]
 FJT = "control_msgs/action/FollowJointTrajectory"
@@ -27,9 +25,6 @@ GRIPPER = "control_msgs/action/GripperCommand"
 ALL_ACTIVE = {"joint_trajectory_controller": "active", "gripper_controller": "active",
               "joint_state_broadcaster": "active"}
 
-
-def urdf_rad(emu: Emulator) -> list[float]:
-    return [math.radians(d + o) for d, o in zip(emu.joint_degrees(), MK3_OFFSETS, strict=True)]
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +63,7 @@ def test_start_up_calibrates_and_brings_the_controllers_up(driver):
 def test_joint_states_report_the_emulators_joints(driver):
     system, emu = driver
     message = system.echo_once("/joint_states")
-    assert positions(message, JOINTS) == pytest.approx(urdf_rad(emu), abs=2e-3)
+    assert positions(message, JOINTS) == pytest.approx(emu.urdf_joint_radians(), abs=2e-3)
 
 
 def test_a_trajectory_goal_moves_the_emulated_arm(driver):
@@ -77,7 +72,7 @@ def test_a_trajectory_goal_moves_the_emulated_arm(driver):
             f"{GOAL}, time_from_start: {{sec: 3}}}}]}}}}")
     done = send_goal(system, "/joint_trajectory_controller/follow_joint_trajectory", FJT, goal)
     assert "SUCCEEDED" in done.stdout, done.explain()
-    assert urdf_rad(emu) == pytest.approx(GOAL, abs=0.02)
+    assert emu.urdf_joint_radians() == pytest.approx(GOAL, abs=0.02)
 
 
 def test_the_gripper_action_opens_and_closes_the_emulated_gripper(driver):

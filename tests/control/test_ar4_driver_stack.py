@@ -8,7 +8,6 @@ check is judged on the emulator's own joints, not on what the driver reports.
 
 from __future__ import annotations
 
-import math
 import os
 import re
 import signal
@@ -25,7 +24,6 @@ from system.rig import PrintedLines, System, controller_states, graph_env, posit
 
 pytestmark = pytest.mark.timeout(240)
 
-MK3_OFFSETS = [170.0, -42.0, -89.0, -180.0, -105.0, -180.0]
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 UPRIGHT = [0.0, -0.087, -1.4, 0.0, 0.0, 0.0]  # the SRDF's named state
 # Away from the home pose's wrist singularity (joint_5 = 0), where servo halts.
@@ -36,10 +34,6 @@ JOY = ("{axes: [0, 0.5, 1, 0, 0, 1, 0, 0], buttons: [0, 0, 0, 0, 0, 0, 0, 0, 0, 
 ACTIVE = {"joint_trajectory_controller": "active", "gripper_controller": "active",
           "joint_state_broadcaster": "active"}
 
-
-def urdf_rad(emu: Emulator) -> list[float]:
-    """The emulated joints where they physically are, in the URDF frame (radians)."""
-    return [math.radians(d + o) for d, o in zip(emu.joint_degrees(), MK3_OFFSETS, strict=True)]
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +91,7 @@ def test_the_planning_launch_plans_and_executes_a_named_goal_on_the_arm(arm):
     finally:
         moveit.close()
     # the emulator's own joints (what `ar4-emulator` publishes on /ar4_emulator/joint_states)
-    assert urdf_rad(emu) == pytest.approx(UPRIGHT, abs=0.02)
+    assert emu.urdf_joint_radians() == pytest.approx(UPRIGHT, abs=0.02)
 
 
 def test_the_joystick_servo_launch_jogs_the_arm_and_the_arm_stops_with_the_stream(arm):
@@ -107,13 +101,13 @@ def test_the_joystick_servo_launch_jogs_the_arm_and_the_arm_stops_with_the_strea
         driver.cli("moveit", "go", "/", "--joints", *OFF_SINGULAR, timeout_s=60).ok()
         wait_until(lambda: "servo of arm '/' takes twists" in teleop.output(), 10,
                    "the teleop node to find servo_node")
-        before = urdf_rad(emu)
+        before = emu.urdf_joint_radians()
         guard_lines = driver.output().count("guard:")
         streamed = driver.cli("topic", "pub", "/joy", "sensor_msgs/msg/Joy", JOY,
                               "--rate", "20", "--times", "50", timeout_s=30)
         assert streamed.returncode == 0, streamed.explain()
         stream_end = time.monotonic()
-        moved = max(abs(a - b) for a, b in zip(urdf_rad(emu), before, strict=True))
+        moved = max(abs(a - b) for a, b in zip(emu.urdf_joint_radians(), before, strict=True))
         assert moved > 0.02, f"the stick moved the emulated arm by {moved:.4f} rad only"
         # The servo's commands reach the boards through the guard (its rate limiting logs).
         assert driver.output().count("guard:") > guard_lines, driver.output()
@@ -137,7 +131,7 @@ def test_the_joystick_servo_launch_jogs_the_arm_and_the_arm_stops_with_the_strea
 def test_the_twin_follows_the_measured_joints_and_the_viewer_draws_both(arm):
     driver, emu = arm
     measured = positions(driver.echo_once("/joint_states"), JOINTS)
-    assert measured == pytest.approx(urdf_rad(emu), abs=2e-3)
+    assert measured == pytest.approx(emu.urdf_joint_radians(), abs=2e-3)
 
     def twin_there() -> bool:
         twin = positions(driver.echo_once("/twin/joint_states"), JOINTS)

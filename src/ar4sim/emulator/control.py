@@ -126,7 +126,6 @@ class GraphControl:
         self._joints = self.node.create_publisher(
             "sensor_msgs/msg/JointState", "~/joint_states", 10
         )
-        self._offsets_deg = _urdf_offsets_deg(emu)
         self.node.create_timer(JOINT_STATE_PERIOD_S, self._publish_joints)
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
@@ -151,9 +150,8 @@ class GraphControl:
             self._say(str(exc))
 
     def _publish_joints(self) -> None:
-        degrees = self._emu.true_joint_degrees()
-        names = [f"joint_{i + 1}" for i in range(len(degrees))]
-        positions = [math.radians(d + o) for d, o in zip(degrees, self._offsets_deg, strict=True)]
+        positions = self._emu.urdf_joint_radians(physical=True)
+        names = [f"joint_{i + 1}" for i in range(len(positions))]
         if self._emu.nano_device is not None:
             jaw = self._emu.gripper_angle() / GRIPPER_OPEN_ANGLE_DEG * GRIPPER_OPEN_M
             names += ["gripper_jaw1_joint", "gripper_jaw2_joint"]
@@ -171,11 +169,3 @@ class GraphControl:
         self._thread.join(timeout=2.0)
         self.node.destroy_node()
 
-
-def _urdf_offsets_deg(emu: Emulator) -> list[float]:
-    """Return joint_offsets/mkN.yaml's offsets: URDF = firmware + offset (spec §1.6)."""
-    constants = emu.teensy.constants
-    return [
-        float(constants.limit_max_deg[i] if i == 0 else constants.limit_min_deg[i])
-        for i in range(6)
-    ]

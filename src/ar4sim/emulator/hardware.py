@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import math
 import termios
 import threading
 from collections.abc import Callable
@@ -150,6 +151,21 @@ class Emulator:
     def true_joint_degrees(self) -> list[float]:
         """Return where the six joints physically are (firmware frame, °), calibrated or not."""
         return self.teensy.true_degrees()
+
+    def urdf_offsets_deg(self) -> list[float]:
+        """Return the model's joint offsets: URDF angle = firmware angle + offset (spec §1.6).
+
+        They are joint_offsets/mkN.yaml's: the URDF's maximum for joint_1, its minimum for the
+        others, which is where the switches put each joint's firmware zero.
+        """
+        constants = self.teensy.constants
+        return [float(constants.limit_max_deg[i] if i == 0 else constants.limit_min_deg[i])
+                for i in range(6)]
+
+    def urdf_joint_radians(self, physical: bool = False) -> list[float]:
+        """Return the six joints in the URDF frame (rad): as JP reports them, or where they are."""
+        degrees = self.true_joint_degrees() if physical else self.joint_degrees()
+        return [math.radians(d + o) for d, o in zip(degrees, self.urdf_offsets_deg(), strict=True)]
 
     def gripper_angle(self) -> float:
         """Return the gripper servo's angle (°) as SP0 reports it."""
