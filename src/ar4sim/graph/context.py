@@ -133,7 +133,9 @@ class Context:
     def declare_token(self, token: EntityToken) -> Any:
         """Declare `token`'s liveliness key; return the Zenoh token."""
         self._check_open()
-        return self.session.liveliness().declare_token(token.key())
+        declared = self.session.liveliness().declare_token(token.key())
+        self.graph.add_local(token)
+        return declared
 
     def _check_open(self) -> None:
         if self._closed:

@@ -164,6 +164,19 @@ class GraphView:
         if token is None:
             self.malformed_tokens += 1
             return
+        self._apply(key, token, alive)
+
+    def add_local(self, token: EntityToken) -> None:
+        """Enter a token this process has just declared, before Zenoh reports it back.
+
+        An entity of this process is then in the graph as soon as it exists (a service is
+        listed the moment it is created), as the process's own discovery would have it. The
+        report that follows changes nothing; the removal still comes from Zenoh, so that a
+        token undeclared leaves the graph in the order Zenoh delivers it.
+        """
+        self._apply(token.key(), token, True)
+
+    def _apply(self, key: str, token: EntityToken, alive: bool) -> None:
         watch = _watch_key(token)
         with self._lock:
             if alive:
