@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.launch.frontend.expose import expose_substitution
 from ar4sim.launch.substitution import Substitution
 from ar4sim.launch.substitutions.boolean_text import to_text
+from ar4sim.launch.substitutions.two_operands import TwoOperandSubstitution
 from ar4sim.launch.utilities.normalize_to_list_of_substitutions import (
-    describe_substitutions,
     normalize_to_list_of_substitutions,
 )
 from ar4sim.launch.utilities.perform_substitutions import perform_substitutions
@@ -55,43 +54,20 @@ def texts_mean_the_same(left: str, right: str) -> bool:
 
 
 @expose_substitution("equals")
-class EqualsSubstitution(Substitution):
+class EqualsSubstitution(TwoOperandSubstitution):
     """Compare the evaluated sides as booleans, numbers or else text ('1.0' equals '1').
 
     Either side may also be None (as ''), a bool or a number, as well as text or substitutions.
     """
 
-    def __init__(self, left: Any, right: Any) -> None:
-        super().__init__()
-        self.__left = _operand(left)
-        self.__right = _operand(right)
-
-    @classmethod
-    def parse(cls, data: Sequence[Sequence[Substitution]]) -> EqualsSubstitution:
-        """Build from `$(equals a b)`."""
-        if len(data) != 2:
-            raise ValueError("$(equals) takes exactly two operands")
-        return cls(list(data[0]), list(data[1]))
-
-    @property
-    def left(self) -> list[Substitution]:
-        """Return the left side, as substitutions."""
-        return self.__left
-
-    @property
-    def right(self) -> list[Substitution]:
-        """Return the right side, as substitutions."""
-        return self.__right
-
-    def describe(self) -> str:
-        """Return `Equals(a, b)`."""
-        left, right = describe_substitutions(self.__left), describe_substitutions(self.__right)
-        return f"Equals({left}, {right})"
+    tag = "equals"
+    label = "Equals"
+    operand = staticmethod(_operand)
 
     def compare(self, context: LaunchContext) -> bool:
         """Return whether both sides, evaluated, mean the same value."""
-        left = perform_substitutions(context, self.__left)
-        right = perform_substitutions(context, self.__right)
+        left = perform_substitutions(context, self.left)
+        right = perform_substitutions(context, self.right)
         return texts_mean_the_same(left, right)
 
     def perform(self, context: LaunchContext) -> str:
