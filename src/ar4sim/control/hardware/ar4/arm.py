@@ -15,9 +15,7 @@ write means no controller commanded in between (the guard's watchdog counts that
 from __future__ import annotations
 
 import atexit
-import logging
 import math
-import threading
 import time
 from typing import Any
 
@@ -29,13 +27,19 @@ from ar4sim.control.hardware.ar4.conversions import (
     rad_to_deg,
     urdf_rad_to_firmware,
 )
+from ar4sim.control.hardware.ar4.serial_component import (
+    ParameterProblem,
+    SerialComponent,
+    bool_param,
+    float_param,
+    int_param,
+)
 from ar4sim.control.hardware.ar4.teensy_link import (
     DEFAULT_BAUD,
     LinkError,
     LinkTimeout,
     TeensyLink,
 )
-from ar4sim.control.hardware.component import HardwareComponent
 from ar4sim.control.hardware.info import HardwareInfo
 from ar4sim.control.interfaces import (
     HW_IF_POSITION,
@@ -50,59 +54,6 @@ PLUGIN_NAME = "annin_ar4_driver/ARHardwareInterface"
 MODELS = ("mk1", "mk2", "mk3")
 JOINT_COUNT = 6
 DEFAULT_VELOCITY_LIMIT = 1.0472  # rad/s: 60 deg/s, the firmware's and the URDF's limit
-_LEVELS = {"debug": logging.DEBUG, "info": logging.INFO, "warn": logging.WARNING,
-           "warning": logging.WARNING, "error": logging.ERROR, "fatal": logging.CRITICAL}
-
-
-class ParameterProblem(ValueError):
-    """A hardware parameter with a value the driver cannot use."""
-
-
-def make_log(logger: logging.Logger) -> Any:
-    """Return a (level, message) logging function over `logger`."""
-
-    def log(level: str, message: str) -> None:
-        logger.log(_LEVELS.get(level.lower(), logging.INFO), message)
-
-    return log
-
-
-def _bool_param(params: dict[str, str], name: str, default: str) -> bool:
-    """Read a True/False parameter (xacro renders YAML booleans as True/False)."""
-    raw = params.get(name, default).strip()
-    if raw in ("True", "true"):
-        return True
-    if raw in ("False", "false"):
-        return False
-    raise ParameterProblem(f"hardware parameter '{name}' = {raw!r}; valid: True, False")
-
-
-def _float_param(params: dict[str, str], name: str, default: float, low: float) -> float:
-    raw = params.get(name)
-    if raw is None or raw.strip() == "":
-        return default
-    try:
-        value = float(raw)
-    except ValueError:
-        raise ParameterProblem(f"hardware parameter '{name}' = {raw!r} is not a number") from None
-    if not math.isfinite(value) or value < low:
-        raise ParameterProblem(f"hardware parameter '{name}' = {raw!r}; valid: a number ≥ {low}")
-    return value
-
-
-def _int_param(params: dict[str, str], name: str, default: int, low: int) -> int:
-    raw = params.get(name)
-    if raw is None or raw.strip() == "":
-        return default
-    try:
-        value = int(raw)
-    except ValueError:
-        raise ParameterProblem(f"hardware parameter '{name}' = {raw!r} is not an integer") from None
-    if value < low:
-        raise ParameterProblem(f"hardware parameter '{name}' = {value}; valid: an integer ≥ {low}")
-    return value
-
-
 def check_calib_sequence(sequence: str) -> str:
     """Return `sequence` when the firmware can run it, else raise ParameterProblem saying why.
 
@@ -122,16 +73,13 @@ def check_calib_sequence(sequence: str) -> str:
     return sequence
 
 
-class ARHardwareInterface(HardwareComponent):
+class ARHardwareInterface(SerialComponent):
     """The arm's six joints over the Teensy: position/velocity states and commands."""
 
     def __init__(self, link_factory: Any = None) -> None:
         super().__init__()
         # A test may hand in its own link opener; the default opens pyserial.
         self._link_factory = link_factory or TeensyLink.open
-        self.logger = logging.getLogger("ar4sim.ARHardwareInterface")
-        self.log = make_log(self.logger)
-        self._io = threading.RLock()
         self.link: TeensyLink | None = None
         self.guard: Any = None
         self.joints: list[str] = []
@@ -142,7 +90,6 @@ class ARHardwareInterface(HardwareComponent):
         self.estopped = False
         self.firmware_version = ""
         self.calibration_counts: list[int] = []
-        self.last_error = ""
         self._settings: dict[str, Any] = {}
         self._pos_state: list[StateInterface] = []
         self._vel_state: list[StateInterface] = []
@@ -150,16 +97,12 @@ class ARHardwareInterface(HardwareComponent):
         self._vel_cmd: list[CommandInterface] = []
         self._measured_rad: list[float] = []
         self._exit_hook = False
-        self._missed = 0
-        self._last_reply = 0.0
         self._hold_once = False
 
     # set-up ---------------------------------------------------------------------------------
     def on_init(self, info: HardwareInfo) -> CallbackReturn:
         """Read the parameters, open the Teensy, shake hands and calibrate when asked."""
         super().on_init(info)
-        self.logger = logging.getLogger(f"ar4sim.ARHardwareInterface.{info.name}")
-        self.log = make_log(self.logger)
         try:
             self._read_parameters(info)
             self._build_interfaces(info)
@@ -183,11 +126,6 @@ class ARHardwareInterface(HardwareComponent):
             self._exit_hook = True
         return CallbackReturn.SUCCESS
 
-    def _fail(self, message: str) -> CallbackReturn:
-        self.last_error = message
-        self.log("error", message)
-        return CallbackReturn.ERROR
-
     def _read_parameters(self, info: HardwareInfo) -> None:
         params = dict(info.hardware_parameters)
         model = params.get("ar_model", "").strip()
@@ -199,7 +137,7 @@ class ARHardwareInterface(HardwareComponent):
             raise ParameterProblem("hardware parameter 'serial_port' is missing (the Teensy's "
                                    "device, e.g. /dev/ttyACM0)")
         raw_calibrate = params.get("calibrate", "False").strip()
-        calibrate = _bool_param(params, "calibrate", "False")
+        calibrate = bool_param(params, "calibrate", "False")
         if calibrate and raw_calibrate != "True":
             # upstream compares with "True" exactly and would silently skip this
             self.log("warn", f"calibrate = {raw_calibrate!r}: calibrating; note that upstream's "
@@ -208,22 +146,22 @@ class ARHardwareInterface(HardwareComponent):
         elif not calibrate and raw_calibrate not in ("False",):
             self.log("info", f"calibrate = {raw_calibrate!r}: not calibrating")
         sequence = check_calib_sequence(params.get("calib_sequence", "0012345").strip())
-        self.velocity_mode = _bool_param(params, "velocity_control_enabled", "True")
+        self.velocity_mode = bool_param(params, "velocity_control_enabled", "True")
         self.model = model
         self.port = port
         self._settings = {
             "calibrate": calibrate,
             "calib_sequence": sequence,
-            "baud": _int_param(params, "baud_rate", DEFAULT_BAUD, 1),
-            "reply_timeout_s": _float_param(params, "reply_timeout_s", 0.1, 0.001),
-            "handshake_timeout_s": _float_param(params, "handshake_timeout_s", 2.0, 0.01),
-            "handshake_retries": _int_param(params, "handshake_retries", 0, 0),
-            "retry_interval_s": _float_param(params, "handshake_retry_interval_s", 1.0, 0.0),
-            "calibration_timeout_s": _float_param(params, "calibration_timeout_s", 360.0, 1.0),
+            "baud": int_param(params, "baud_rate", DEFAULT_BAUD, 1),
+            "reply_timeout_s": float_param(params, "reply_timeout_s", 0.1, 0.001),
+            "handshake_timeout_s": float_param(params, "handshake_timeout_s", 2.0, 0.01),
+            "handshake_retries": int_param(params, "handshake_retries", 0, 0),
+            "retry_interval_s": float_param(params, "handshake_retry_interval_s", 1.0, 0.0),
+            "calibration_timeout_s": float_param(params, "calibration_timeout_s", 360.0, 1.0),
             # s of late replies that are only held cycles; a line quiet for longer is an error
-            "line_timeout_s": _float_param(params, "line_timeout_s", 0.5, 0.0),
+            "line_timeout_s": float_param(params, "line_timeout_s", 0.5, 0.0),
             # 1/s; 0 sends the controller's velocity as it is, as upstream does
-            "position_gain": _float_param(params, "velocity_position_gain", 2.0, 0.0),
+            "position_gain": float_param(params, "velocity_position_gain", 2.0, 0.0),
         }
 
     def _build_interfaces(self, info: HardwareInfo) -> None:
@@ -408,8 +346,7 @@ class ARHardwareInterface(HardwareComponent):
             self.log("info", "e-stop reset by the operator; motion allowed again")
             self.guard.reset_after_operator()
         self.estopped = False
-        self._missed = 0
-        self._last_reply = time.monotonic()
+        self._replied()
         self._clear_commands()
         return CallbackReturn.SUCCESS
 
@@ -491,8 +428,7 @@ class ARHardwareInterface(HardwareComponent):
             return self._late(f"read: {exc}")
         except (LinkError, ReplyError) as exc:
             return self._loop_error(f"read: {exc}")
-        self._missed = 0
-        self._last_reply = time.monotonic()
+        self._replied()
         return ReturnType.OK
 
     def _late(self, message: str) -> ReturnType:
@@ -501,8 +437,7 @@ class ARHardwareInterface(HardwareComponent):
         A late reply on a busy computer is not a dead line, but a missed cycle is a stop (spec
         §5 row 3): the next write sends MV zeros whatever the controllers ask.
         """
-        self._missed += 1
-        quiet_s = time.monotonic() - self._last_reply
+        quiet_s = self._late_for()
         limit = self._settings["line_timeout_s"]
         if quiet_s >= limit:
             return self._loop_error(f"{message}: the Teensy has not answered for "

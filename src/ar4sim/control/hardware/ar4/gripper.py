@@ -10,23 +10,20 @@ last commanded angle as the board reports it (`SP0`), not a measurement.
 
 from __future__ import annotations
 
-import logging
 import math
-import threading
 import time
 from collections import deque
 from typing import Any
 
-from ar4sim.control.hardware.ar4.arm import (
-    ParameterProblem,
-    _float_param,
-    _int_param,
-    make_log,
-)
 from ar4sim.control.hardware.ar4.conversions import GripperMapping
 from ar4sim.control.hardware.ar4.nano_link import NanoLink
+from ar4sim.control.hardware.ar4.serial_component import (
+    ParameterProblem,
+    SerialComponent,
+    float_param,
+    int_param,
+)
 from ar4sim.control.hardware.ar4.teensy_link import DEFAULT_BAUD, LinkError, LinkTimeout
-from ar4sim.control.hardware.component import HardwareComponent
 from ar4sim.control.hardware.info import HardwareInfo
 from ar4sim.control.interfaces import (
     HW_IF_POSITION,
@@ -95,37 +92,28 @@ class OvercurrentProtection:
         return command_m
 
 
-class ARServoGripperHWInterface(HardwareComponent):
+class ARServoGripperHWInterface(SerialComponent):
     """Jaw 1 commanded in position (m); jaw 2 reports the same travel (its mimic)."""
 
     def __init__(self, link_factory: Any = None) -> None:
         super().__init__()
         self._link_factory = link_factory or NanoLink.open
-        self.logger = logging.getLogger("ar4sim.ARServoGripperHWInterface")
-        self.log = make_log(self.logger)
         self.link: NanoLink | None = None
-        # the loop thread reads/writes while a service thread may (re)activate: one at a time
-        self._io = threading.RLock()
         self.mapping = GripperMapping(*DEFAULT_TRAVEL_M, 0, 35)
         self.protection: OvercurrentProtection | None = None
         self.acs712 = 5
         self.port = ""
-        self.last_error = ""
         self.last_angle: int | None = None
         self._boot_wait_s = 2.0
         self._reply_timeout_s = 0.1
         self._baud = DEFAULT_BAUD
-        self._missed = 0
         self._line_timeout_s = 0.5
-        self._last_reply = 0.0
         self._states: list[tuple[StateInterface, StateInterface, float]] = []
         self._command: CommandInterface | None = None
 
     def on_init(self, info: HardwareInfo) -> CallbackReturn:
         """Read the parameters and the jaw's travel, open the Nano and check its version."""
         super().on_init(info)
-        self.logger = logging.getLogger(f"ar4sim.ARServoGripperHWInterface.{info.name}")
-        self.log = make_log(self.logger)
         try:
             self._read_parameters(info)
         except (ParameterProblem, ValueError) as exc:
@@ -142,11 +130,6 @@ class ARServoGripperHWInterface(HardwareComponent):
         self.log("info", f"Nano gripper on {self.port}: firmware {version}")
         return CallbackReturn.SUCCESS
 
-    def _fail(self, message: str) -> CallbackReturn:
-        self.last_error = message
-        self.log("error", message)
-        return CallbackReturn.ERROR
-
     def _read_parameters(self, info: HardwareInfo) -> None:
         params = dict(info.hardware_parameters)
         self.port = params.get("serial_port", "").strip()
@@ -157,23 +140,23 @@ class ARServoGripperHWInterface(HardwareComponent):
             if not params.get(required, "").strip():
                 raise ParameterProblem(f"hardware parameter '{required}' is missing (degrees, "
                                        "config/gripper_driver.yaml)")
-        closed = _int_param(params, "closed_servo_angle", 0, 0)
-        opened = _int_param(params, "open_servo_angle", 35, 0)
+        closed = int_param(params, "closed_servo_angle", 0, 0)
+        opened = int_param(params, "open_servo_angle", 35, 0)
         if opened > 180:
             raise ParameterProblem(f"open_servo_angle {opened} is above the servo's 180 degrees")
         protect = params.get("use_overcurrent_protection", "false").strip().lower()
         if protect not in ("true", "false"):
             raise ParameterProblem(f"hardware parameter 'use_overcurrent_protection' = "
                                    f"{protect!r}; valid: true, false")
-        self.acs712 = _int_param(params, "ACS712_version_current", 5, 0)
+        self.acs712 = int_param(params, "ACS712_version_current", 5, 0)
         if self.acs712 not in ACS712_PARTS:
             raise ParameterProblem(f"hardware parameter 'ACS712_version_current' = {self.acs712};"
                                    " valid: " + ", ".join(str(a) for a in ACS712_PARTS))
         self.protection = OvercurrentProtection(self.log) if protect == "true" else None
-        self._boot_wait_s = _float_param(params, "boot_wait_s", 2.0, 0.0)
-        self._reply_timeout_s = _float_param(params, "reply_timeout_s", 0.1, 0.001)
-        self._baud = _int_param(params, "baud_rate", DEFAULT_BAUD, 1)
-        self._line_timeout_s = _float_param(params, "line_timeout_s", 0.5, 0.0)
+        self._boot_wait_s = float_param(params, "boot_wait_s", 2.0, 0.0)
+        self._reply_timeout_s = float_param(params, "reply_timeout_s", 0.1, 0.001)
+        self._baud = int_param(params, "baud_rate", DEFAULT_BAUD, 1)
+        self._line_timeout_s = float_param(params, "line_timeout_s", 0.5, 0.0)
         jaw = self._jaw_joint(info)
         closed_m, open_m = self._travel(info, jaw)
         self.mapping = GripperMapping(closed_m, open_m, closed, opened)
@@ -229,8 +212,7 @@ class ARServoGripperHWInterface(HardwareComponent):
                 self._read_angle()
         except LinkError as exc:
             return self._fail(f"on_activate: {exc}")
-        self._missed = 0
-        self._last_reply = time.monotonic()
+        self._replied()
         if self._command is not None:
             self._command.set_value(math.nan)
         return CallbackReturn.SUCCESS
@@ -286,14 +268,12 @@ class ARServoGripperHWInterface(HardwareComponent):
             return self._late(f"read: {exc}")
         except LinkError as exc:
             return self._loop_error(f"read: {exc}")
-        self._missed = 0
-        self._last_reply = time.monotonic()
+        self._replied()
         return ReturnType.OK
 
     def _late(self, message: str) -> ReturnType:
         """Keep the last state after a late reply; a line quiet too long is an error."""
-        self._missed += 1
-        quiet_s = time.monotonic() - self._last_reply
+        quiet_s = self._late_for()
         if quiet_s >= self._line_timeout_s:
             return self._loop_error(f"{message}: the Nano has not answered for {quiet_s:.2f} s "
                                     f"(line_timeout_s {self._line_timeout_s})")
