@@ -15,34 +15,23 @@ from typing import Any
 
 import pytest
 
-from ar4sim.emulator import Emulator, EmulatorOptions
-from system.rig import System, controller_states, graph_env, positions, wait_until
+from ar4sim.emulator import Emulator
+from system.rig import System, controller_states, positions, wait_until
+
+from .emulated_driver import ALL_ACTIVE, emulated_driver
 
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 GOAL = [0.4, 0.2, -0.3, 0.3, 0.5, -0.2]
 FJT = "control_msgs/action/FollowJointTrajectory"
 GRIPPER = "control_msgs/action/GripperCommand"
-ALL_ACTIVE = {"joint_trajectory_controller": "active", "gripper_controller": "active",
-              "joint_state_broadcaster": "active"}
 
 
 
 @pytest.fixture(scope="module")
 def driver() -> Iterator[tuple[System, Emulator]]:
-    emu = Emulator(EmulatorOptions(model="mk3", gripper=True,
-                                   calibration_time_scale=50.0)).start()
-    system = System(["annin_ar4_driver", "driver.launch.py",
-                     f"serial_port:={emu.teensy_device}",
-                     f"arduino_serial_port:={emu.nano_device}", "calibrate:=True"],
-                    graph_env())
-    system.start()
-    try:
-        system.wait_for_line("calibration succeeded.", 60)
+    with emulated_driver() as (system, emu):
         system.wait_for_line("ready:", 60)
         yield system, emu
-    finally:
-        system.close()
-        emu.close()
 
 
 def listing(system: System) -> dict[str, str]:

@@ -19,8 +19,10 @@ from collections.abc import Iterator
 
 import pytest
 
-from ar4sim.emulator import Emulator, EmulatorOptions
-from system.rig import PrintedLines, System, controller_states, graph_env, positions, wait_until
+from ar4sim.emulator import Emulator
+from system.rig import PrintedLines, System, controller_states, positions, wait_until
+
+from .emulated_driver import ALL_ACTIVE, emulated_driver
 
 pytestmark = pytest.mark.timeout(240)
 
@@ -31,35 +33,22 @@ OFF_SINGULAR = ["0", "0.3", "-0.5", "0", "0.8", "0"]
 PLANNING_READY = "You can start planning now!"
 # The left stick pushed up: +y of base_link at 0.02 m/s (triggers resting at +1).
 JOY = ("{axes: [0, 0.5, 1, 0, 0, 1, 0, 0], buttons: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}")
-ACTIVE = {"joint_trajectory_controller": "active", "gripper_controller": "active",
-          "joint_state_broadcaster": "active"}
 
 
 
 @pytest.fixture(scope="module")
 def arm() -> Iterator[tuple[System, Emulator]]:
-    emu = Emulator(EmulatorOptions(model="mk3", gripper=True,
-                                   calibration_time_scale=50.0)).start()
-    driver = System(["annin_ar4_driver", "driver.launch.py",
-                     f"serial_port:={emu.teensy_device}",
-                     f"arduino_serial_port:={emu.nano_device}", "calibrate:=True",
-                     "sim_twin:=True"], graph_env())
-    driver.start()
-    try:
-        driver.wait_for_line("calibration succeeded.", 60)
+    with emulated_driver("sim_twin:=True") as (driver, emu):
 
         def all_active() -> bool:
             results = driver.cli_many([["control", "list_controllers"],
                                        ["control", "list_controllers", "-c",
                                         "/twin/controller_manager"]])
-            return all(r.returncode == 0 and controller_states(r.stdout) == ACTIVE
+            return all(r.returncode == 0 and controller_states(r.stdout) == ALL_ACTIVE
                        for r in results)
 
         wait_until(all_active, 60, "the arm's and the twin's controllers active")
         yield driver, emu
-    finally:
-        driver.close()
-        emu.close()
 
 
 def start_beside(driver: System, *launch_args: str) -> System:
