@@ -151,13 +151,7 @@ class Publisher:
                     subscription._deliver_local(msg, self.msg_type)
         if self._cache is not None:
             self._cache.append(msg)
-        if self._remote_matched:
-            try:
-                self._zpub.put(bytes(data), attachment=attachment.encode(next(self._seq), self.gid))
-            except Exception as exc:  # the session closed under a publishing thread
-                self._warn_once(f"publisher of {self.topic_name} cannot send: {exc}")
-                return False
-        return True
+        return self._put(bytes(data)) if self._remote_matched else True
 
     def publish_form(
         self, msg: Any, form: type, to_store: Callable[[Any], Any], copy: Callable[[Any], Any]
@@ -190,13 +184,15 @@ class Publisher:
         """Keep `msg` for late transient-local subscribers and send it to other processes."""
         if self._cache is not None:
             self._cache.append(msg)
-        if self._remote_matched:
-            payload = self._encode(msg)
-            try:
-                self._zpub.put(payload, attachment=attachment.encode(next(self._seq), self.gid))
-            except Exception as exc:  # the session closed under a publishing thread
-                self._warn_once(f"publisher of {self.topic_name} cannot send: {exc}")
-                return False
+        return self._put(self._encode(msg)) if self._remote_matched else True
+
+    def _put(self, payload: bytes) -> bool:
+        """Send CDR bytes to other processes, with rmw_zenoh's attachment; False if it failed."""
+        try:
+            self._zpub.put(payload, attachment=attachment.encode(next(self._seq), self.gid))
+        except Exception as exc:  # the session closed under a publishing thread
+            self._warn_once(f"publisher of {self.topic_name} cannot send: {exc}")
+            return False
         return True
 
     def _warn_once(self, message: str) -> None:

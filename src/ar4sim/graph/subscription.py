@@ -114,32 +114,28 @@ class Subscription:
 
     def _enqueue(self, msg: Any, info: dict[str, int] | None = None) -> None:
         self.received_count += 1
-        if self.message_info:
-            self._enqueue_with_info(msg, info)
-            return
-        if self._direct:
-            try:
-                self.callback(msg)
-            except Exception:
-                self.node.get_logger().error(f"callback of {self.topic_name} raised", exc_info=True)
-            return
-        self._queue.append(msg)
+        if not self.message_info:
+            if self._direct:
+                self._call_direct(msg)
+                return
+            self._queue.append(msg)
+        else:
+            if info is None:  # from this process: sent just now
+                now = time.time_ns()
+                info = {"source_timestamp": now, "received_timestamp": now,
+                        "publication_sequence_number": 0}
+            info["reception_sequence_number"] = self.received_count
+            if self._direct:
+                self._call_direct(msg, info)
+                return
+            self._queue.append((msg, info))
         self.node._notify(self)
 
-    def _enqueue_with_info(self, msg: Any, info: dict[str, int] | None) -> None:
-        if info is None:  # from this process: sent just now
-            now = time.time_ns()
-            info = {"source_timestamp": now, "received_timestamp": now,
-                    "publication_sequence_number": 0}
-        info["reception_sequence_number"] = self.received_count
-        if self._direct:
-            try:
-                self.callback(msg, info)
-            except Exception:
-                self.node.get_logger().error(f"callback of {self.topic_name} raised", exc_info=True)
-            return
-        self._queue.append((msg, info))
-        self.node._notify(self)
+    def _call_direct(self, *args: Any) -> None:
+        try:
+            self.callback(*args)
+        except Exception:
+            self.node.get_logger().error(f"callback of {self.topic_name} raised", exc_info=True)
 
     def _deliver_form(self, msg: Any) -> None:
         """Take `msg`, a message of `form` made for this subscription alone."""
