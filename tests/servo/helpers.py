@@ -67,13 +67,17 @@ def make_loop(p: ServoParameters, kind: CommandType, warnings: list[str]) -> Ser
 
 def drive(loop: ServoLoop, q: np.ndarray, cycles: int,
           command: Callable[[float], Command | None], t0: float = 100.0,
-          warnings: list[str] | None = None) -> Drive:
-    """Run `cycles` cycles from `q`; `command(now)` gives the command to send before each."""
+          warnings: list[str] | None = None, rtf: float = 1.0) -> Drive:
+    """Run `cycles` cycles from `q`; `command(now)` gives the command to send before each.
+
+    `now` is the node's clock: one publish period per cycle times `rtf` (a simulation running
+    at `rtf` of real time, while servo's loop keeps its wall-time pace).
+    """
     seen = Drive(warnings=warnings if warnings is not None else [])
     period = loop.servo.params.publish_period
     q = np.array(q, dtype=float)
     for i in range(cycles):
-        now = t0 + i * period
+        now = t0 + i * period * rtf
         sent = command(now)
         if sent is not None:
             loop.receive(sent)

@@ -5,11 +5,18 @@ c = exp(k·(d − threshold)), k = −ln(0.001)/threshold, halting (c = 0) in co
 here answers validity, not distances, so the distance is approximated: it is how far the tip
 would travel along the current motion before the first contact, found by bisection on the
 extrapolated joint path (a real distance, but along the motion rather than the shortest one).
+
+The check runs at `collision_check_rate` of *wall* time, as moveit_servo's collision monitor
+does (a WallRate), because servo's own loop runs on wall time too: a fixed number of servo
+steps between checks, whatever the simulation's speed. Timed on the node's (simulated) clock,
+a slow simulation would let many wall-timed steps pass unchecked and carry the arm past the
+look-ahead into contact.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -22,21 +29,27 @@ _BISECTIONS = 5
 
 
 class CollisionScale:
-    """The factor (0..1) servo applies to its steps, re-checked at `rate_hz` at most."""
+    """The factor (0..1) servo applies to its steps, re-checked at `rate_hz` at most.
+
+    `clock` gives wall seconds (monotonic); tests pass their own.
+    """
 
     def __init__(self, is_valid: Callable[[Sequence[float]], Validity], robot: ServoRobot,
-                 self_threshold_m: float, scene_threshold_m: float, rate_hz: float) -> None:
+                 self_threshold_m: float, scene_threshold_m: float, rate_hz: float,
+                 clock: Callable[[], float] = time.monotonic) -> None:
         self._is_valid = is_valid
         self._robot = robot
         self._own_links = frozenset(robot.kinematics.links)
         self._self_m = self_threshold_m
         self._scene_m = scene_threshold_m
         self._period_s = 1.0 / rate_hz
+        self._clock = clock
         self._checked_s = -math.inf
         self.scale = 1.0
 
-    def update(self, current: Matrix, target: Matrix, now_s: float) -> float:
+    def update(self, current: Matrix, target: Matrix) -> float:
         """Return the scale for the step current → target (the last one between checks)."""
+        now_s = self._clock()
         if now_s - self._checked_s < self._period_s:
             return self.scale
         self._checked_s = now_s

@@ -108,7 +108,7 @@ class ServoLoop:
         if kind in self._new:
             command = self._latest[kind]
             if not is_stale(command, now_s, servo.params.incoming_command_timeout):
-                next_state = servo.next_state(start, command, now_s)
+                next_state = servo.next_state(start, command)
                 if servo.status is ServoStatus.INVALID:
                     self._new.discard(kind)
             else:

@@ -88,8 +88,7 @@ class Servo:
 
     # -- the step -------------------------------------------------------------------------
 
-    def next_state(self, current: JointState, command: Command, now_s: float = 0.0) \
-            -> JointState | None:
+    def next_state(self, current: JointState, command: Command) -> JointState | None:
         """Return the state one period after `current` under `command`; None when INVALID."""
         q = current.positions
         delta = self._delta(command, q)
@@ -102,7 +101,7 @@ class Servo:
                                    self.params.override_velocity_scaling_factor)
         target = q + velocity * period
         if self.collision is not None:
-            c = self.collision.update(q, target, now_s)
+            c = self.collision.update(q, target)
             target = q + c * (target - q)
             if c == 0.0:
                 self.status = ServoStatus.HALT_FOR_COLLISION
