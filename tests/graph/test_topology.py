@@ -7,7 +7,7 @@ import time
 import pytest
 
 from ar4sim.graph import Context, Node, SingleThreadedExecutor
-from ar4sim.graph.transport import TransportError, TransportSettings
+from ar4sim.graph.transport import TransportError, TransportSettings, endpoint_answers
 
 PUBLISHER = """
     import sys, threading
@@ -58,9 +58,15 @@ def test_graph_survives_the_process_that_opened_the_router(peer) -> None:
         assert wait_for("hub") and wait_for("spoke")
         hub.finish()  # the router endpoint's process exits
         assert wait_for("spoke"), "direct links did not outlive the router's process"
+        # One of the long-lived survivors (this one or the spoke) takes the endpoint over.
+        settings = TransportSettings.from_env(env["AR4SIM_ROUTER"])
+        taken = time.monotonic()
+        while endpoint_answers(settings) is not True and time.monotonic() - taken < 5.0:
+            time.sleep(0.05)
+        assert endpoint_answers(settings), "nobody took the router endpoint over"
         newcomer = peer(PUBLISHER.format(name="newcomer", topic="from_newcomer"), env)
-        assert newcomer.wait_line("holds") == "holds True"  # the free port is taken afresh
-        assert wait_for("newcomer"), "the survivors did not rejoin the new router"
+        assert newcomer.wait_line("holds") == "holds False"  # it joins whoever took it
+        assert wait_for("newcomer"), "the survivors and the newcomer did not meet"
         assert ctx.graph.wait_for_node("/newcomer", 3.0)
         spoke.finish()
         newcomer.finish()
@@ -135,3 +141,71 @@ def test_a_process_joins_a_domain_with_more_tokens_than_zenohs_default_channel()
             token.undeclare()
     finally:
         context.close()
+
+
+def test_a_command_that_held_the_endpoint_leaves_it_to_a_long_lived_process() -> None:
+    # A short-lived command (`topic echo --once`) may open the endpoint while a launch starts;
+    # when it exits, the launch takes the endpoint over within a second, and a ROS 2 node that
+    # joins afterwards (an rmw_zenoh session connecting to the endpoint, as its default
+    # configuration does) still finds the graph.
+    import json
+
+    import zenoh
+
+    endpoint = free_endpoint()
+    command = Context(router_endpoint=endpoint, visitor=True)
+    assert command.holds_router
+    launch = Context(router_endpoint=endpoint)
+    try:
+        assert not launch.holds_router
+        Node(launch, "world_stand_in")
+        command.close()
+        left = time.monotonic()
+        while not launch.holds_router and time.monotonic() - left < 3.0:
+            time.sleep(0.02)
+        took_s = time.monotonic() - left
+        assert launch.holds_router, "the long-lived process did not take the endpoint over"
+        assert took_s < 1.5, took_s
+        config = zenoh.Config()
+        for key, value in {"mode": "peer", "connect/endpoints": [endpoint],
+                           "listen/endpoints": ["tcp/127.0.0.1:0"],
+                           "scouting/multicast/enabled": False}.items():
+            config.insert_json5(key, json.dumps(value))
+        with zenoh.open(config) as ros_node:
+            keys: list[str] = []
+            deadline = time.monotonic() + 10.0
+            while not any("world_stand_in" in k for k in keys) and time.monotonic() < deadline:
+                replies = ros_node.liveliness().get(f"@ros2_lv/{launch.domain_id}/**",
+                                                    timeout=1.0)
+                keys = [str(r.ok.key_expr) for r in replies if r.ok is not None]
+            assert any("/NN/%/%/world_stand_in" in k for k in keys), keys
+    finally:
+        launch.close()
+        command.close()
+
+
+def test_zenoh_config_override_and_session_file_are_read_as_rmw_zenoh_reads_them(
+        monkeypatch, tmp_path) -> None:
+    from ar4sim.graph.transport import parse_override
+
+    assert parse_override('mode="client";connect/endpoints=["tcp/10.0.0.2:7447","tcp/b:1"]') \
+        == [("mode", '"client"'), ("connect/endpoints", '["tcp/10.0.0.2:7447","tcp/b:1"]')]
+    monkeypatch.setenv("ZENOH_CONFIG_OVERRIDE", "mode")
+    with pytest.raises(TransportError, match="entry 'mode' is not 'key/path=value'"):
+        TransportSettings.from_env("tcp/127.0.0.1:7447")
+    # An override reaches the session: a bad value is refused by Zenoh, named.
+    monkeypatch.setenv("ZENOH_CONFIG_OVERRIDE", 'scouting/multicast/enabled="maybe"')
+    with pytest.raises(TransportError, match="cannot set scouting/multicast/enabled"):
+        Context(router_endpoint=free_endpoint())
+    monkeypatch.delenv("ZENOH_CONFIG_OVERRIDE")
+    monkeypatch.setenv("ZENOH_SESSION_CONFIG_URI", str(tmp_path / "missing.json5"))
+    with pytest.raises(TransportError, match="ZENOH_SESSION_CONFIG_URI=.*no such file"):
+        Context(router_endpoint=free_endpoint())
+    # A whole session file: this one listens on its own endpoint, which the session then holds.
+    endpoint = free_endpoint()
+    file = tmp_path / "session.json5"
+    file.write_text('{ mode: "peer", listen: { endpoints: ["' + endpoint + '"] }, '
+                    'scouting: { multicast: { enabled: false } } }')
+    monkeypatch.setenv("ZENOH_SESSION_CONFIG_URI", str(file))
+    with Context(router_endpoint=free_endpoint()):
+        assert endpoint_answers(TransportSettings(endpoint)) is True

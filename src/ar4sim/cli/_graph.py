@@ -299,11 +299,15 @@ def values_text(args: argparse.Namespace, dest: str) -> str:
 
 @contextlib.contextmanager
 def open_context() -> Iterator[Context]:
-    """Yield a graph Context joined to the router this host runs (ROS_DOMAIN_ID, AR4SIM_ROUTER)."""
+    """Yield a graph Context joined to the router this host runs (ROS_DOMAIN_ID, AR4SIM_ROUTER).
+
+    A command is a visitor: it holds the meeting point only while nobody else does, and never
+    takes it over from a process that left.
+    """
     from ar4sim.graph import Context, GraphError
 
     try:
-        ctx = Context()
+        ctx = Context(visitor=True)
     except GraphError as exc:
         raise CommandFailedError(f"cannot join the graph: {exc}") from exc
     try:

@@ -38,6 +38,7 @@ VERBS: tuple[str, ...] = (
     "bag",
     "dataset",
     "ar4_emulator",
+    "router",
 )
 
 # Verbs whose standard output is not guarded: a launch routes its own output (its processes'

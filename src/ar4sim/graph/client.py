@@ -138,7 +138,15 @@ class Client:
             if future.done():
                 return
             if time.monotonic() - sent < 0.9 * timeout:
-                # Zenoh ends a query at once when no queryable matches its key.
+                # Zenoh ends a query at once when no queryable matches its key, and when a
+                # router on the way refuses it (its access control) while the server is there.
+                if self.node.context.graph.service_servers(name, self.srv_type):
+                    future.set_exception(ServiceUnavailableError(
+                        f"the call to service {name} ({self.srv_type}) reached no server "
+                        "although one is in the graph: a router on the way refused it (its "
+                        "access control lets this host read, not command, that name) or the "
+                        "server has just left"))
+                    return
                 future.set_exception(
                     ServiceUnavailableError(
                         f"no server of service {name} ({self.srv_type}) is there to answer; "

@@ -18,6 +18,7 @@ from ar4sim.graph.errors import ContextClosedError, GraphError
 from ar4sim.graph.intra_process import IntraProcessBus
 from ar4sim.graph.introspection import GraphView
 from ar4sim.graph.liveliness import EntityKind, EntityToken
+from ar4sim.graph.meeting_point import Standby
 from ar4sim.graph.ros_args import RosArgs, parse_ros_args
 from ar4sim.graph.transport import TransportSettings, open_session
 
@@ -71,9 +72,10 @@ class Context:
     """One process's session on the graph of a domain.
 
     `domain_id` defaults to `ROS_DOMAIN_ID` (else 0). `router_endpoint` (default
-    `AR4SIM_ROUTER`, else `tcp/127.0.0.1:7447`) is where processes of this host meet;
-    `listen_all_interfaces` (default `AR4SIM_LISTEN_ALL`) opens it beyond loopback. `args` are
-    global ROS arguments (`--ros-args ...`) applied to every node, as `rclpy.init(args=...)`.
+    `AR4SIM_ROUTER`, else `tcp/127.0.0.1:7447`) is where processes meet (see `transport`);
+    `listen_all_interfaces` (default `AR4SIM_LISTEN_ALL`) opens it beyond loopback. A `visitor`
+    (a short-lived command) joins the meeting point but never holds it or takes it over. `args`
+    are global ROS arguments (`--ros-args ...`) applied to every node, as `rclpy.init(args=...)`.
     """
 
     def __init__(
@@ -84,6 +86,7 @@ class Context:
         listen_all_interfaces: bool | None = None,
         args: Sequence[str] | None = None,
         store: TypeStore | None = None,
+        visitor: bool = False,
     ) -> None:
         if domain_id is None:
             domain_id = _domain_from_env()
@@ -91,8 +94,14 @@ class Context:
             raise GraphError(f"domain_id must be an integer >= 0, got {domain_id!r}")
         self.domain_id = domain_id
         self.global_args: RosArgs = parse_ros_args(list(args or []))
-        self.settings = TransportSettings.from_env(router_endpoint, listen_all_interfaces)
-        self.session, self.holds_router = open_session(self.settings)
+        self.settings = TransportSettings.from_env(router_endpoint, listen_all_interfaces,
+                                                   visitor)
+        self.session, self._opened_router = open_session(self.settings)
+        # A long-lived process that joined takes the endpoint over when its holder leaves.
+        self._standby: Standby | None = None
+        if not (self._opened_router or visitor or self.settings.session_config_file
+                or self.settings.joins_as_client()):
+            self._standby = Standby(self.settings)
         self.zid = str(self.session.info.zid())
         self._store = store
         self._store_lock = threading.Lock()
@@ -105,7 +114,9 @@ class Context:
         self.duplicate_node_names = 0
         self.graph = GraphView(domain_id)
         self.graph.add_listener(self._on_graph_change)
-        self.graph.start(self.session, joined=not self.holds_router)
+        self.graph.start(self.session, joined=not self._opened_router)
+        if self._standby is not None:
+            self._standby.start()
         atexit.register(_close_at_exit, weakref.ref(self))
         if _register_main_end is not None:
             try:
@@ -181,6 +192,11 @@ class Context:
     # -- life ----------------------------------------------------------------------------------
 
     @property
+    def holds_router(self) -> bool:
+        """Return whether this process now listens on the router endpoint (the meeting point)."""
+        return self._opened_router or (self._standby is not None and self._standby.holds)
+
+    @property
     def closed(self) -> bool:
         """Return whether `close` was called."""
         return self._closed
@@ -205,6 +221,8 @@ class Context:
         with self._lock:
             self._closed = True
         self.graph.stop()
+        if self._standby is not None:
+            self._standby.close()
         self.session.close()
 
     shutdown = close
