@@ -72,3 +72,15 @@ def test_run_exit_code_and_unknown_executable() -> None:
         check=False,
     )
     assert done.returncode == 1 and "accepts: greeting, count" in done.stderr
+
+
+def test_a_bad_parameter_file_is_one_line_naming_file_and_line(tmp_path) -> None:
+    bad = tmp_path / "talker.yaml"
+    bad.write_text("talker:\n  ros__parameters: [1\n")
+    done = subprocess.run(
+        [sys.executable, "-m", "ar4sim", "run", "demo_nodes", "talker", "--ros-args",
+         "--params-file", str(bad)], capture_output=True, text=True, timeout=30)
+    assert done.returncode == 1
+    assert done.stderr.startswith(f"ar4sim run: ROS argument '--params-file {bad}': {bad}:"), \
+        done.stderr
+    assert "not valid YAML" in done.stderr and "Traceback" not in done.stderr

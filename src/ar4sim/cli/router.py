@@ -116,7 +116,10 @@ def run(args: argparse.Namespace) -> int:
             extras.append(f"remote hosts command {allowed}")
         print(f"ar4sim router {router.zid} listening on {where}"
               + (f" ({'; '.join(extras)})" if extras else "") + "; Ctrl-C to stop", flush=True)
-        stop.wait()
+        # With a timeout: a signal that Zenoh's threads happen to receive leaves the main thread
+        # blocked in a wait without one, and its Python handler would never run.
+        while not stop.wait(0.25):
+            pass
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)

@@ -96,6 +96,7 @@ def run_executable(args: argparse.Namespace) -> int:
 
 
 def _run_registered(main: Main, argv: list[str], named: dict[str, str]) -> int:
+    from ar4sim.graph import GraphError
     from ar4sim.launch.execution.graph_seam import open_graph_context
     from ar4sim.launch.execution.node_logging import ros_console_logging
     from ar4sim.nodes.registry import RunContext
@@ -110,6 +111,9 @@ def _run_registered(main: Main, argv: list[str], named: dict[str, str]) -> int:
     try:
         with ros_console_logging():
             return int(main(run) or 0)
+    except GraphError as exc:  # its --ros-args, a parameter file, a name: said in one line
+        print(f"ar4sim run: {exc}", file=sys.stderr)
+        return 1
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)

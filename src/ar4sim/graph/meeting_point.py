@@ -16,11 +16,7 @@ import logging
 import threading
 from typing import TYPE_CHECKING, Any
 
-from ar4sim.graph.transport import (
-    TransportSettings,
-    endpoint_answers,
-    peer_config,
-)
+from ar4sim.graph.transport import TransportSettings, peer_config, router_port_free
 
 if TYPE_CHECKING:
     import zenoh
@@ -53,7 +49,7 @@ class Standby:
 
     def _watch(self) -> None:
         while not self._stop.wait(self._period_s):
-            if self._relay is None and endpoint_answers(self._settings) is False:
+            if self._relay is None and router_port_free(self._settings):
                 self._take()
 
     def _take(self) -> None:

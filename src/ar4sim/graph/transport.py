@@ -340,3 +340,22 @@ def endpoint_answers(settings: TransportSettings, timeout_s: float = 0.2) -> boo
         return False
     except OSError:
         return None
+
+
+def router_port_free(settings: TransportSettings) -> bool:
+    """Return whether nothing listens on the router endpoint of this host now.
+
+    Found by binding its address (as a listener would, reusing addresses) and letting go: no
+    connection reaches the holder, so watching costs it nothing.
+    """
+    proto, host, port = _split(settings.router_listen_endpoint())
+    if proto != "tcp":
+        return False
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind((host, port))
+        except OSError:
+            return False
+    return True
