@@ -39,6 +39,17 @@ def ros_type_name(dds_type: str) -> str:
     return dds_type
 
 
+def _decimal(chunk: str) -> int:
+    """Return the number a token chunk spells as rmw_zenoh writes it; raise ValueError if not.
+
+    rmw_zenoh writes plain decimals (std::to_string); int() would also take ' 1', '+1', '1_0'
+    and other scripts' digits, keys no peer writes, which would then name another key's entity.
+    """
+    if not (chunk.isascii() and chunk.isdigit()) or (len(chunk) > 1 and chunk[0] == "0"):
+        raise ValueError(f"{chunk!r} is not a plain decimal")
+    return int(chunk)
+
+
 @dataclass(frozen=True)
 class EntityToken:
     """One parsed liveliness token: a node (NN) or one of its endpoints."""
@@ -87,7 +98,7 @@ class EntityToken:
             return None
         try:
             kind = EntityKind(chunks[5])
-            domain_id, node_id, entity_id = int(chunks[1]), int(chunks[3]), int(chunks[4])
+            domain_id, node_id, entity_id = (_decimal(chunks[i]) for i in (1, 3, 4))
         except ValueError:
             return None
         common = dict(

@@ -258,10 +258,28 @@ def _walk_nodes(
         _flatten(value_node, "", source, out.setdefault(pattern, {}))
 
 
+def _loader(text: str, source: str) -> _RawLoader:
+    """Return a loader of `text`; raise ParamFileError where the text holds what YAML forbids.
+
+    The reader checks the characters as the loader is made (a NUL, a lone control character),
+    before any mark exists; its position gives the line.
+    """
+    try:
+        loader = _RawLoader(text)
+    except yaml.reader.ReaderError as exc:
+        line = text.count("\n", 0, max(exc.position, 0)) + 1
+        char = exc.character
+        spelt = f"U+{char:04X}" if isinstance(char, int) else repr(char)
+        raise ParamFileError(
+            source, line, f"not valid YAML: the control character {spelt} is not allowed there"
+        ) from exc
+    loader.name = source
+    return loader
+
+
 def parse_params_yaml(text: str, source: str = "<string>") -> dict[str, dict[str, Any]]:
     """Return node name pattern -> flattened parameters from parameter-file YAML text."""
-    loader = _RawLoader(text)
-    loader.name = source
+    loader = _loader(text, source)
     try:
         root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
@@ -287,9 +305,16 @@ def parse_params_yaml(text: str, source: str = "<string>") -> dict[str, dict[str
 def load_params_file(path: str | Path) -> dict[str, dict[str, Any]]:
     """Return node name pattern -> flattened parameters of the parameter file at ``path``."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        data = Path(path).read_bytes()
     except OSError as exc:
         raise ParamFileError(str(path), None, f"cannot read the parameter file: {exc}") from exc
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise ParamFileError(
+            str(path), line, f"not UTF-8 text: byte 0x{data[exc.start]:02x} cannot be read"
+        ) from exc
     return parse_params_yaml(text, str(path))
 
 
@@ -304,8 +329,7 @@ def params_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> dict[st
 
 def parse_yaml_value(text: str, name: str, source: str) -> ParameterValueT:
     """Return the value of a command-line parameter (`-p name:=VALUE`), typed as rcl types it."""
-    loader = _RawLoader(text)
-    loader.name = source
+    loader = _loader(text, source)
     try:
         node = loader.get_single_node()
     except yaml.YAMLError as exc:

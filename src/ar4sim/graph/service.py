@@ -17,6 +17,7 @@ from ar4sim.graph.callback_groups import CallbackGroup
 from ar4sim.graph.keyexpr import data_key
 from ar4sim.graph.liveliness import EntityKind
 from ar4sim.graph.qos import QoSProfile
+from ar4sim.graph.subscription import should_warn
 
 if TYPE_CHECKING:
     from ar4sim.graph.node import Node
@@ -112,10 +113,12 @@ class Service:
             meta = attachment.Attachment.decode(raw.to_bytes()) if raw is not None else None
         except Exception as exc:
             self.malformed_requests += 1
-            self.node.get_logger().warning(
-                f"service {self.service_name}: unreadable {self._desc.request} request "
-                f"({self.malformed_requests} so far): {exc}"
-            )
+            # A flood of garbage must not flood the log as well: a handful of lines say it.
+            if should_warn(self.malformed_requests):
+                self.node.get_logger().warning(
+                    f"service {self.service_name}: unreadable {self._desc.request} request "
+                    f"({self.malformed_requests} so far): {exc}"
+                )
             query.reply_err(f"unreadable {self._desc.request} request: {exc}")
             return
         if len(self._queue) >= self.qos.queue_limit:

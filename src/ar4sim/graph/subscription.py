@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from ar4sim.graph.node import Node
 
 
-def _should_warn(count: int) -> bool:
+def should_warn(count: int) -> bool:
     """Return True on the 1st, 10th, 100th, ... occurrence, so a flood logs a handful of lines."""
     return count in (1, 10) or count % 100 == 0
 
@@ -166,7 +166,7 @@ class Subscription:
             msg = data if self.raw else self._store.deserialize(data, self.msg_type)
         except Exception as exc:
             self.dropped_malformed += 1
-            if _should_warn(self.dropped_malformed):
+            if should_warn(self.dropped_malformed):
                 self.node.get_logger().warning(
                     f"dropped a malformed {self.msg_type} sample on {self.topic_name} "
                     f"({self.dropped_malformed} so far): {exc}"
@@ -184,7 +184,7 @@ class Subscription:
 
     def _type_mismatch(self, other_type: str, where: str) -> None:
         self.dropped_type_mismatch += 1
-        if _should_warn(self.dropped_type_mismatch):
+        if should_warn(self.dropped_type_mismatch):
             self.node.get_logger().warning(
                 f"topic {self.topic_name}: a publisher in {where} sends {other_type}, this "
                 f"subscription takes {self.msg_type}; message dropped "

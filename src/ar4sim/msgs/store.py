@@ -146,6 +146,7 @@ class TypeStore:
         self._use_unsigned_bytes()
         self._plans: dict[str, tuple[_FieldPlan, ...]] = {}
         self._makers: dict[str, Maker | None] = {}
+        self._bound_checks: dict[str, _BoundCheck | None] = {}
         self._texts = data.texts
         self._defaults: dict[str, Mapping[str, Any]] = data.defaults
         self._kinds = data.kinds
@@ -590,6 +591,7 @@ class TypeStore:
         """Return the state to pickle: the generated makers stay behind (rebuilt on use)."""
         state = dict(self.__dict__)
         state["_makers"] = {}
+        state["_bound_checks"] = {}
         return state
 
     def _build_many(self, name: str, count: int) -> list[Any]:
@@ -726,7 +728,10 @@ class TypeStore:
     def deserialize(self, data: bytes | bytearray | memoryview, name: str) -> Any:
         """Return the message a CDR payload (with its 4-byte header) holds.
 
-        Raises DeserializationError for a payload that is truncated, too long or not CDR.
+        Raises DeserializationError for a payload that is truncated, too long, not CDR, or
+        holding more than a bounded string or sequence of the type allows (whatever the bytes,
+        nothing else: a length prefix larger than the payload is refused before it is used);
+        UnknownTypeError for a `name` that is no message type of the store.
         """
         try:
             msgdef = self._rb.get_msgdef(name)
@@ -759,7 +764,86 @@ class TypeStore:
                 f"{name}: {len(body) - end} bytes left over after the message "
                 f"({len(view)}-byte payload); is it another type?"
             )
+        check = self._nested_bound_check(name)
+        if check is not None:
+            problem = check(message, "")
+            if problem is not None:
+                raise DeserializationError(f"{name}: {problem}")
         return message
+
+    def _compile_bound_check(self, name: str) -> _BoundCheck | None:
+        """Return a check of the bounded strings and sequences in `name`, or None if none.
+
+        rosbags reads `string<=N` and `T[<=N]` as unbounded; a C or C++ node's bounded
+        container cannot hold more, so rmw refuses such a payload, and so does the store.
+        """
+        checks = []
+        for fname, desc in self._raw_fields(name):
+            check = self._value_bound_check(desc)
+            if check is not None:
+                checks.append((normalize_fieldname(fname), fname, check))
+        if not checks:
+            return None
+
+        def check_message(msg: Any, path: str) -> str | None:
+            for key, fname, check in checks:
+                problem = check(getattr(msg, key), f"{path}{fname}")
+                if problem is not None:
+                    return problem
+            return None
+
+        return check_message
+
+    def _value_bound_check(self, desc: Any) -> _BoundCheck | None:
+        """Return the bound check of one field's value (described by `desc`), or None."""
+        node = desc[0]
+        if node == Nodetype.BASE:
+            base, bound = desc[1]
+            if not bound or base not in ("string", "wstring"):
+                return None
+
+            def check_string(value: Any, where: str) -> str | None:
+                # A C bounded string holds `bound` bytes; characters never outnumber them.
+                if len(value) > bound or len(value.encode()) > bound:
+                    return f"field {where!r} holds {len(value.encode())} bytes, at most {bound}"
+                return None
+
+            return check_string
+        if node == Nodetype.NAME:
+            nested = self._nested_bound_check(desc[1])
+            if nested is None:
+                return None
+            return lambda value, where: nested(value, f"{where}.")
+        inner, size = desc[1]
+        limit = size if node == Nodetype.SEQUENCE else 0
+        item_check = self._value_bound_check(inner)
+        if not limit and item_check is None:
+            return None
+
+        def check_items(values: Any, where: str) -> str | None:
+            if limit and len(values) > limit:
+                return f"field {where!r} holds {len(values)} items, at most {limit}"
+            if item_check is not None:
+                for i, value in enumerate(values):
+                    problem = item_check(value, f"{where}[{i}]")
+                    if problem is not None:
+                        return problem
+            return None
+
+        return check_items
+
+    def _nested_bound_check(self, name: str) -> _BoundCheck | None:
+        """Return the (cached) bound check of a message type, or None if it has no bounds."""
+        check = self._bound_checks.get(name, _UNCHECKED)
+        if check is _UNCHECKED:
+            check = self._bound_checks[name] = self._compile_bound_check(name)
+        return check
+
+
+# A bound check takes a value and where it is ("goal.trajectory.joint_names"); it returns what
+# is wrong with it, or None.
+_BoundCheck = Callable[[Any, str], "str | None"]
+_UNCHECKED: Any = object()
 
 
 def _convert_array(desc: Any, value: Any) -> Any:

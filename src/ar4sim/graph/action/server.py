@@ -31,6 +31,7 @@ from ar4sim.graph.publisher import Publisher
 from ar4sim.graph.qos import qos_profile_action_status_default, qos_profile_default
 from ar4sim.graph.qos import qos_profile_services_default as services_qos
 from ar4sim.graph.service import Responder, Service
+from ar4sim.graph.subscription import should_warn
 
 if TYPE_CHECKING:
     from ar4sim.graph.node import Node
@@ -191,6 +192,7 @@ class ActionServer(ActionEndpoint):
         self._destroyed = False
         self._goals: dict[bytes, ServerGoalHandle] = {}
         self._goals_lock = threading.RLock()
+        self.duplicate_goal_ids = 0
         self._work: collections.deque[Callable[[], Any]] = collections.deque()
         prefix = f"{self.action_name}/_action"
         group = self.callback_group
@@ -263,9 +265,13 @@ class ActionServer(ActionEndpoint):
         with self._goals_lock:
             duplicate = goal_id in self._goals
         if duplicate:
-            self.node.get_logger().error(
-                f"action {self.action_name}: goal id {goal_id.hex()} is already in use; rejected"
-            )
+            self.duplicate_goal_ids += 1
+            # A peer resending one id in a loop must not flood the log: a handful of lines.
+            if should_warn(self.duplicate_goal_ids):
+                self.node.get_logger().error(
+                    f"action {self.action_name}: goal id {goal_id.hex()} is already in use; "
+                    f"rejected ({self.duplicate_goal_ids} so far)"
+                )
             accepted = False
         else:
             accepted = GoalResponse(self.goal_callback(request.goal)) == GoalResponse.ACCEPT
@@ -383,6 +389,11 @@ class ActionServer(ActionEndpoint):
                 del self._goals[gid]
         if expired:
             self._publish_status()
+
+    @property
+    def malformed_requests(self) -> int:
+        """Return how many unreadable requests its three services refused with an error reply."""
+        return sum(service.malformed_requests for service in self._services)
 
     def goal_handles(self) -> list[ServerGoalHandle]:
         """Return the goals the server knows (active ones and kept results)."""

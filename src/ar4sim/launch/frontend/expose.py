@@ -14,7 +14,8 @@ import inspect
 from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, Any
 
-from ar4sim.launch.frontend.errors import UnknownEntityError
+from ar4sim.launch.errors import LaunchError
+from ar4sim.launch.frontend.errors import UnknownEntityError, entity_parse_error
 
 if TYPE_CHECKING:
     from ar4sim.launch.frontend.entity import Entity
@@ -59,7 +60,18 @@ def instantiate_action(entity: Entity, parser: Parser) -> LaunchDescriptionEntit
             f"{where}: unknown tag <{entity.type_name}> (Unrecognized entity of the type: "
             f"{entity.type_name}); known tags: {known}"
         )
-    return build(parse(entity, parser))  # type: ignore[no-any-return]
+    try:
+        return build(parse(entity, parser))  # type: ignore[no-any-return]
+    except LaunchError:
+        raise  # the launch's own errors say where they are
+    except Exception as exc:
+        # A parse that trips over a value it did not check (a float compared with text) must
+        # still say which element of which file did it, not leave a bare traceback.
+        where = f"{getattr(entity, 'location', '<entity>')}: <{entity.type_name}>"
+        wrapped = entity_parse_error(exc, where)
+        if wrapped is None:
+            raise
+        raise wrapped from exc
 
 
 def instantiate_substitution(type_name: str, args: Iterable[Any] | None = None) -> Substitution:

@@ -44,12 +44,35 @@ def _entry_points(group: str) -> list[Any]:
     return list(found.get(group, []))
 
 
+def read_text(path: str) -> str:
+    """Return the text of the launch file at `path`; a file that is not UTF-8 is an error.
+
+    The error names the line of the first byte that is not UTF-8, as a parse error would.
+    """
+    with open(path, "rb") as handle:
+        data = handle.read()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise InvalidFrontendLaunchFileError(
+            f"{path}:{line}: not UTF-8 text: byte 0x{data[exc.start]:02x} cannot be read "
+            "(save the file as UTF-8)"
+        ) from exc
+
+
 def read_source(file: Any) -> tuple[str, str]:
     """Return (text, name for errors) of a launch file given as a path or an open text file."""
     if hasattr(file, "read"):
-        return file.read(), str(getattr(file, "name", "") or "<stream>")
-    with open(file, encoding="utf-8") as handle:
-        return handle.read(), os.fsdecode(file)
+        name = str(getattr(file, "name", "") or "<stream>")
+        try:
+            return file.read(), name
+        except UnicodeDecodeError as exc:
+            raise InvalidFrontendLaunchFileError(
+                f"{name}: not UTF-8 text: {exc.reason} (save the file as UTF-8)"
+            ) from exc
+    path = os.fsdecode(file)
+    return read_text(path), path
 
 
 class Parser:
@@ -262,6 +285,7 @@ class Parser:
             path = os.fsdecode(file)
             if not os.path.isfile(path):
                 raise LaunchFileNotFoundError(f"launch file not found: {path}")
+            read_text(path)  # a file that is not UTF-8 is refused once, with its line
             with open(path, encoding="utf-8") as handle:
                 return cls._load_from(handle, parsers)
         return cls._load_from(file, parsers)
@@ -278,6 +302,10 @@ class Parser:
             except Exception as exc:
                 errors.append(exc)
                 handle.seek(0)
+        if len(likely) == 1 and isinstance(errors[0], InvalidFrontendLaunchFileError):
+            # The file's name says its language, and that front-end says where it is wrong:
+            # that one line is the answer (the others could never have read it either).
+            raise errors[0]
         extension = os.path.splitext(filename)[1][1:] if likely else ""
         error = InvalidFrontendLaunchFileError(
             f"{filename or '<stream>'}: no front-end can read it"
