@@ -50,8 +50,6 @@ def register(subparsers: Any) -> None:
     tls.add_argument("--tls-certificate", metavar="PEM",
                      help="the router's certificate for its tls/ endpoints")
     tls.add_argument("--tls-private-key", metavar="PEM", help="its private key")
-    tls.add_argument("--tls-client-ca", metavar="PEM",
-                     help="require clients' certificates signed by this authority (mutual TLS)")
     tls.add_argument("--users", metavar="FILE",
                      help="'user:password' lines: every process must join as one of them "
                      "(AR4SIM_USER, AR4SIM_PASSWORD)")
@@ -86,12 +84,11 @@ def run(args: argparse.Namespace) -> int:
         return 0
     try:
         security = None
-        if any((args.tls_certificate, args.tls_private_key, args.tls_client_ca, args.users,
-                args.access_control)):
+        if any((args.tls_certificate, args.tls_private_key, args.users, args.access_control)):
             access = (AccessPolicy.from_file(args.access_control) if args.access_control
                       else None)
-            security = RouterSecurity(args.tls_certificate, args.tls_private_key,
-                                      args.tls_client_ca, args.users, access)
+            security = RouterSecurity(args.tls_certificate, args.tls_private_key, args.users,
+                                      access)
         listen = args.listen or ([os.environ[ROUTER_ENV]] if os.environ.get(ROUTER_ENV)
                                  else [])
         settings = RouterSettings.build(listen, args.config, args.connect, security)

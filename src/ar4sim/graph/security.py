@@ -169,8 +169,6 @@ class RouterSecurity:
 
     tls_certificate: str | None = None
     tls_private_key: str | None = None
-    client_ca: str | None = None
-    """With it, clients must present a certificate this authority signed (mutual TLS)."""
     users_file: str | None = None
     access: AccessPolicy | None = None
 
@@ -179,8 +177,7 @@ class RouterSecurity:
         if (self.tls_certificate is None) != (self.tls_private_key is None):
             raise TransportError("TLS needs both --tls-certificate and --tls-private-key")
         for what, path in (("--tls-certificate", self.tls_certificate),
-                           ("--tls-private-key", self.tls_private_key),
-                           ("--tls-client-ca", self.client_ca)):
+                           ("--tls-private-key", self.tls_private_key)):
             if path is not None and not Path(path).is_file():
                 raise TransportError(f"{what} {path}: no such file")
         tls_endpoints = [e for e in listen if e.startswith("tls/")]
@@ -200,9 +197,6 @@ class RouterSecurity:
         if self.tls_certificate is not None:
             out["transport/link/tls/listen_certificate"] = self.tls_certificate
             out["transport/link/tls/listen_private_key"] = self.tls_private_key
-        if self.client_ca is not None:
-            out["transport/link/tls/root_ca_certificate"] = self.client_ca
-            out["transport/link/tls/enable_mtls"] = True
         if self.users_file is not None:
             out["transport/auth/usrpwd/dictionary_file"] = self.users_file
         if self.access is not None:
