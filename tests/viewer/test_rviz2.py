@@ -7,6 +7,7 @@ import socket
 import subprocess
 import sys
 import time
+import urllib.error
 import urllib.request
 from pathlib import Path
 
@@ -92,9 +93,14 @@ def test_host_flag_opens_the_page_wider(free_port: int) -> None:
     outward = _outward_address()
     if outward is None:
         pytest.skip("this host has no address besides loopback to reach the page on")
-    proc, _url = _start(free_port, "--host", "0.0.0.0")
+    proc, url = _start(free_port, "--host", "0.0.0.0")
     try:
-        with _DIRECT.open(f"http://{outward}:{free_port}/", timeout=10) as reply:
+        # Beyond loopback the page wants the token the start line printed.
+        assert "?token=" in url
+        with _DIRECT.open(url.replace("127.0.0.1", outward), timeout=10) as reply:
             assert reply.status == 200
+        with pytest.raises(urllib.error.HTTPError) as refused:
+            _DIRECT.open(f"http://{outward}:{free_port}/", timeout=10)
+        assert refused.value.code == 403
     finally:
         _stop(proc)

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ar4sim.viewer.access import TokenGate, is_loopback_only, resolve_token
 from ar4sim.viewer.arm_commands import ArmCommands
 from ar4sim.viewer.arm_panel import ArmPanel
 from ar4sim.viewer.demo_motion import DemoMotion
@@ -44,6 +45,8 @@ class ViewerOptions:
     """How the page is served: address, port (next free one if taken), loop rate, first look.
 
     `demo_motion` sends every arm a short scripted wave once its trajectory controller is up.
+    `token` is what a page must show when `host` is not loopback (default: `AR4SIM_VIEWER_TOKEN`,
+    else a fresh one each start); on loopback no token is asked.
     """
 
     host: str = "127.0.0.1"
@@ -54,6 +57,7 @@ class ViewerOptions:
     camera_position: tuple[float, float, float] = (0.0, -1.9, 1.1)
     camera_look_at: tuple[float, float, float] = (0.0, 0.0, 0.3)
     demo_motion: bool = False
+    token: str | None = None
 
     def __post_init__(self) -> None:
         if not 1 <= self.port <= 65535:
@@ -90,12 +94,23 @@ class Viewer:
         from ar4sim.graph import Node, SingleThreadedExecutor
 
         self.options = options or ViewerOptions()
+        # Beyond loopback, no page without the token: the page drives arms.
+        self.gate = (None if is_loopback_only(self.options.host)
+                     else TokenGate(resolve_token(self.options.token)))
         self.node = Node(context, NODE_NAME, cli_args=cli_args)
         self.logger = self.node.get_logger()
         self.feed = GraphFeed(self.node)
+
+        def serve() -> viser.ViserServer:
+            return viser.ViserServer(host=self.options.host, port=self.options.port,
+                                     label="ar4sim", verbose=False)
+
         try:
-            self.server = viser.ViserServer(host=self.options.host, port=self.options.port,
-                                            label="ar4sim", verbose=False)
+            self.server = serve() if self.gate is None else self.gate.start(
+                serve, port_of=lambda s: s.get_port(), stop=lambda s: s.stop())
+        except ViewerError:
+            self.node.destroy_node()
+            raise
         except OSError as exc:
             self.node.destroy_node()
             raise ViewerError(
@@ -128,10 +143,11 @@ class Viewer:
     # -- page -----------------------------------------------------------------------------------
     @property
     def url(self) -> str:
-        """Return the page's address."""
+        """Return the page's address, with its token where one is needed."""
         host = self.options.host
         shown = "127.0.0.1" if host in ("0.0.0.0", "") else host
-        return f"http://{shown}:{self.server.get_port()}/"
+        query = "" if self.gate is None else self.gate.query
+        return f"http://{shown}:{self.server.get_port()}/{query}"
 
     def _setup_scene(self) -> None:
         scene, gui = self.server.scene, self.server.gui

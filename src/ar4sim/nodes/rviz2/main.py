@@ -1,10 +1,12 @@
 """`rviz2`: serve the web viewer of the graph and print its address.
 
 Arguments (before `--ros-args`): `--host ADDRESS` (default 127.0.0.1; `0.0.0.0` opens the page
-to other machines), `--port N` (default 8080, or the next free one), `--rate HZ` (updates per
-second, default 60), `--demo-motion` (a short scripted wave of every arm once its trajectory
-controller is active, so that a new user sees them move). RViz's `-d/--display-config FILE` and
-its other display flags are accepted and not read: the page shows every robot of the graph.
+to other machines, and then the page asks for a token: the address printed at start carries it,
+and `AR4SIM_VIEWER_TOKEN` sets it instead of a fresh one each start), `--port N` (default 8080,
+or the next free one), `--rate HZ` (updates per second, default 60), `--demo-motion` (a short
+scripted wave of every arm once its trajectory controller is active, so that a new user sees them
+move). RViz's `-d/--display-config FILE` and its other display flags are accepted and not read:
+the page shows every robot of the graph.
 """
 
 from __future__ import annotations
@@ -68,6 +70,10 @@ def main(run: RunContext) -> int:
         viewer.logger.info("RViz options without meaning for the web page, ignored: "
                            + " ".join(args.ignored))
     print(f"rviz2: the viewer is at {viewer.url}", flush=True)
+    if viewer.gate is not None and args.host in ("0.0.0.0", "", "::"):
+        # The address above is this machine's own; elsewhere only the host part differs.
+        print("rviz2: from other machines, put this machine's address in place of 127.0.0.1 "
+              "(the token is the same)", flush=True)
     ready = getattr(run, "ready", None)
     if ready is not None:
         ready.set()
