@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 # The web viewer's port for `make run` (`make run VIEWER_PORT=8090`); the next free one if taken.
 VIEWER_PORT ?= 8080
 
-.PHONY: venv system-deps test-deps run test test-browser lint typecheck pytest bench launch-upstream clean
+.PHONY: venv system-deps test-deps run test test-browser lint typecheck pytest bench soak launch-upstream clean
 
 # Debian packages: offscreen rendering (EGL on Mesa, OSMesa) for every run; a browser and a
 # virtual display for the viewer's tests, and ffprobe (ffmpeg) to check datasets' videos.
@@ -59,11 +59,17 @@ test-browser: venv test-deps
 	$(BIN)/python bench/browser.py
 
 # Every benchmark prints one JSON line; system_rig.py, arm_client.py and the plugin are helpers,
-# and launch_upstream.py needs a checkout (its own target, below).
+# launch_upstream.py needs a checkout and soak.py runs half an hour (their own targets, below).
 BENCH_HELPERS := bench/system_rig.py bench/arm_client.py bench/launch_upstream_plugin.py \
-  bench/launch_upstream.py
+  bench/launch_upstream.py bench/soak.py
 bench: venv test-deps
 	for b in $(filter-out $(BENCH_HELPERS),$(wildcard bench/*.py)); do $(BIN)/python $$b; done
+
+# The dual-arm system at full speed with both arms moving and a recorder, for SOAK_MINUTES
+# (default 30): memory, threads and speed at the start and the end, one JSON line.
+SOAK_MINUTES ?= 30
+soak: venv test-deps
+	$(BIN)/python bench/soak.py --minutes $(SOAK_MINUTES)
 
 # ros2/launch's own test suites against ar4sim, from a checkout of its jazzy branch:
 #   make launch-upstream LAUNCH_CHECKOUT=../launch

@@ -121,8 +121,17 @@ class Client:
             if sample is None:
                 error = reply.err
                 text = error.payload.to_string() if error is not None else "unknown error"
-                if text == "Timeout" and reply.replier_id is None:
-                    return  # Zenoh's own timeout notice: `on_done` reports it
+                if text == "Timeout":
+                    if reply.replier_id is None:
+                        return  # Zenoh's own timeout notice: `on_done` reports it
+                    # The same notice from a Zenoh node on the way (the session that routed
+                    # the query), when the query's time ran out there: a timeout too, not an
+                    # error of the server's.
+                    future.set_exception(ServiceTimeoutError(
+                        f"service {name} ({self.srv_type}) gave no response within "
+                        f"{timeout:g} s (the query timed out on its way, after "
+                        f"{time.monotonic() - sent:.1f} s); is its server running and spinning?"))
+                    return
                 future.set_exception(ServiceCallError(f"service {name} answered an error: {text}"))
                 return
             try:

@@ -64,11 +64,14 @@ class Service:
         callback_group: CallbackGroup,
         *,
         deferred: bool = False,
+        direct: bool = False,
     ) -> None:
         """Serve `srv_type` on `service_name`.
 
         With `deferred`, `callback(request, responder)` answers through the Responder whenever
-        it is ready, instead of returning the response.
+        it is ready, instead of returning the response. With `direct`, the callback runs on the
+        Zenoh thread the request arrives on, never queued: for a quick, thread-safe callback
+        whose requests must not be dropped while the executor is busy.
         """
         import zenoh
 
@@ -78,6 +81,7 @@ class Service:
         self.service_name = service_name
         self.callback = callback
         self.deferred = deferred
+        self._direct = direct
         self.callback_group = callback_group
         self.qos = qos.resolved()
         self._store = store
@@ -121,12 +125,21 @@ class Service:
                 )
             query.reply_err(f"unreadable {self._desc.request} request: {exc}")
             return
+        if self._direct:
+            try:
+                self._answer(query, request, meta)
+            except Exception:  # answered with the error already; the Zenoh thread goes on
+                self.node.get_logger().error(
+                    f"callback of service {self.service_name} raised", exc_info=True)
+            return
         if len(self._queue) >= self.qos.queue_limit:
             self.dropped_requests += 1
-            self.node.get_logger().error(
-                f"service {self.service_name}: request queue full ({self.qos.queue_limit}); "
-                f"dropping the oldest ({self.dropped_requests} so far)"
-            )
+            # Under a flood every request overflows: a handful of lines say it, not one each.
+            if should_warn(self.dropped_requests):
+                self.node.get_logger().error(
+                    f"service {self.service_name}: request queue full ({self.qos.queue_limit}); "
+                    f"dropping the oldest ({self.dropped_requests} so far)"
+                )
             old_query, _, _ = self._queue.popleft()
             old_query.reply_err("request dropped: the service's queue is full")
         self._queue.append((query, request, meta))

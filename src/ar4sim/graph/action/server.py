@@ -36,8 +36,12 @@ from ar4sim.graph.subscription import should_warn
 if TYPE_CHECKING:
     from ar4sim.graph.node import Node
 
-DEFAULT_RESULT_TIMEOUT_S = 900.0
-"""How long a finished goal's result is kept (rcl_action's default: 15 minutes)."""
+DEFAULT_RESULT_TIMEOUT_S = 10.0
+"""How long a finished goal's result is kept: rcl_action's default options (10 s in current rcl,
+15 minutes in old releases), which the C++ servers this stands in for (the controllers',
+move_group's) use. rclpy's ActionServer keeps its own 900 s (`ar4sim.rclpy.action`). A server
+that finishes goals back to back holds this many seconds of them, each in every status message.
+"""
 
 
 def uuid_bytes(msg: Any) -> bytes:
@@ -201,8 +205,10 @@ class ActionServer(ActionEndpoint):
                     self._on_send_goal, services_qos, group),
             Service(node, self._desc.cancel_goal.name, f"{prefix}/cancel_goal",
                     self._on_cancel, services_qos, group),
+            # Answered on arrival (it only files a waiter): a request dropped from a full
+            # queue while the executor is busy would leave its client without the goal's end.
             Service(node, self._desc.get_result.name, f"{prefix}/get_result",
-                    self._on_get_result, services_qos, group, deferred=True),
+                    self._on_get_result, services_qos, group, deferred=True, direct=True),
         ]  # fmt: skip
         self._feedback_pub = Publisher(
             node, self._desc.feedback_message, f"{prefix}/feedback", qos_profile_default
