@@ -25,15 +25,13 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 from typing import Any
 
-from ar4sim.graph import Context, MultiThreadedExecutor, Node
 from ar4sim.recording.bag import BagReader
 from startup import isolate_graph  # siblings; `python bench/record.py` puts bench/ first
-from system_rig import ArmClient, ClockWatch, Launch, LineWatch, span
+from system_rig import ArmClient, ClockWatch, Launch, LineWatch, span, watched_clock
 
 ROUNDS = int(os.environ.get("BENCH_ROUNDS", "3"))
 WINDOW_S = float(os.environ.get("BENCH_WINDOW_S", "4"))
@@ -113,17 +111,12 @@ def main() -> None:
     isolate_graph()
     work = tempfile.TemporaryDirectory(prefix="ar4sim-record-bench-")
     os.environ["AR4SIM_LOG_DIR"] = work.name
-    context = Context()
-    node = Node(context, "record_bench")
-    clock = ClockWatch(node)
-    executor = MultiThreadedExecutor(num_threads=2)
-    executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
     alone: list[float] = []
     listening: list[float] = []
     runs: dict[str, list[dict[str, Any]]] = {name: [] for name in RECORDERS}
     try:
-        with Launch(["annin_ar4_multi_arm", "gazebo.launch.py"]) as launch:
+        with watched_clock("record_bench") as clock, \
+                Launch(["annin_ar4_multi_arm", "gazebo.launch.py"]) as launch:
             launch.wait_ready(READY_TIMEOUT_S)
             with ArmClient(["/left", "/right"], states=[], tf=[]) as client:
                 client.wait_ready(READY_TIMEOUT_S)
@@ -136,8 +129,6 @@ def main() -> None:
                 alone.append(window_rtf(clock))
                 client.finish()
     finally:
-        executor.shutdown()
-        context.close()
         work.cleanup()
     base = statistics.median(alone)
 

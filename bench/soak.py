@@ -27,15 +27,13 @@ import os
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 from typing import Any
 
-from ar4sim.graph import Context, MultiThreadedExecutor, Node
 from ar4sim.recording.bag import BagReader
 from startup import isolate_graph  # siblings; `python bench/soak.py` puts bench/ first
-from system_rig import ArmClient, ClockSample, ClockWatch, Launch, LineWatch, stop
+from system_rig import ArmClient, ClockSample, ClockWatch, Launch, LineWatch, stop, watched_clock
 
 SAMPLE_S = 10.0
 WARM_UP_MINUTES = 1.0
@@ -185,17 +183,8 @@ def main() -> None:
     isolate_graph()
     with tempfile.TemporaryDirectory(prefix="ar4sim-soak-bench-") as folder:
         os.environ["AR4SIM_LOG_DIR"] = str(Path(folder) / "log")
-        context = Context()
-        node = Node(context, "soak_bench")
-        clock = ClockWatch(node)
-        executor = MultiThreadedExecutor(num_threads=2)
-        executor.add_node(node)
-        threading.Thread(target=executor.spin, daemon=True).start()
-        try:
+        with watched_clock("soak_bench") as clock:
             result = soak(clock, args.minutes, Path(folder))
-        finally:
-            executor.shutdown()
-            context.close()
     print(json.dumps(result))
 
 

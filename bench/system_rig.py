@@ -10,6 +10,7 @@ itself (`make bench` leaves it out).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -19,7 +20,7 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import Any
@@ -201,6 +202,24 @@ class ClockWatch:
                 raise RuntimeError(f"/clock did not reach {sim_ns / 1e9:.2f} s within "
                                    f"{timeout_s:g} s (at {self.latest})")
             time.sleep(0.05)
+
+
+@contextlib.contextmanager
+def watched_clock(name: str) -> Iterator[ClockWatch]:
+    """Yield a ClockWatch on node `name` of a Context of this process, spun in a thread."""
+    from ar4sim.graph import Context, MultiThreadedExecutor, Node
+
+    context = Context()
+    executor = MultiThreadedExecutor(num_threads=2)
+    try:
+        node = Node(context, name)
+        clock = ClockWatch(node)
+        executor.add_node(node)
+        threading.Thread(target=executor.spin, daemon=True).start()
+        yield clock
+    finally:
+        executor.shutdown()
+        context.close()
 
 
 def span(samples: Sequence[ClockSample]) -> tuple[float, float]:
