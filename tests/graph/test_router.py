@@ -17,6 +17,7 @@ from ar4sim.graph import Context, MultiThreadedExecutor, Node
 from ar4sim.graph.errors import GraphError
 from ar4sim.graph.security import AccessPolicy, make_test_certificates, ros_pattern_to_keys
 from ar4sim.graph.transport import TransportError
+from system.rig import wait_until
 
 from .test_topology import free_endpoint
 
@@ -52,13 +53,6 @@ def spin(node: Node) -> MultiThreadedExecutor:
     executor.add_node(node)
     threading.Thread(target=executor.spin, daemon=True).start()
     return executor
-
-
-def wait_until(predicate, timeout_s: float, what: str) -> None:  # noqa: ANN001
-    deadline = time.monotonic() + timeout_s
-    while not predicate():
-        assert time.monotonic() < deadline, f"timed out waiting for {what}"
-        time.sleep(0.02)
 
 
 def test_processes_on_one_host_meet_through_the_router() -> None:

@@ -12,7 +12,7 @@ import socket
 import struct
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from typing import Any
 
 import pytest
@@ -23,6 +23,7 @@ from ar4sim.graph.parameters import ParameterError
 from ar4sim.nodes.foxglove_bridge import node as bridge_node
 from ar4sim.nodes.foxglove_bridge.parameters import BridgeParameterError
 from ar4sim.nodes.registry import RunContext
+from system.rig import wait_until
 
 SUBPROTOCOL = "foxglove.sdk.v1"
 STRING = "std_msgs/msg/String"
@@ -34,16 +35,6 @@ def _free_port() -> int:
         s.bind(("127.0.0.1", 0))
         port: int = s.getsockname()[1]
         return port
-
-
-def _wait(condition: Callable[[], Any], timeout_s: float, what: str) -> Any:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(0.02)
-    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
 
 
 class Client:
@@ -152,7 +143,7 @@ def test_topic_advertised_subscribed_and_forwarded_as_cdr(
 
         client.send({"op": "subscribe",
                      "subscriptions": [{"id": 42, "channelId": channel["id"]}]})
-        _wait(lambda: "/fx/chatter" in served.subscribed(), 3.0,
+        wait_until(lambda: "/fx/chatter" in served.subscribed(), 3.0,
               "the bridge to subscribe on the client's request")
         publisher.publish(graph.store.new(STRING, data="hello foxglove"))
         frame = client.next_binary()
@@ -164,7 +155,7 @@ def test_topic_advertised_subscribed_and_forwarded_as_cdr(
         assert graph.store.deserialize(payload, STRING).data == "hello foxglove"
 
         client.send({"op": "unsubscribe", "subscriptionIds": [42]})
-        _wait(lambda: "/fx/chatter" not in served.subscribed(), 3.0,
+        wait_until(lambda: "/fx/chatter" not in served.subscribed(), 3.0,
               "the bridge to unsubscribe once no client watches")
     finally:
         client.close()
@@ -203,15 +194,15 @@ def test_client_publishes_cdr_onto_the_graph(
     try:
         client.send({"op": "advertise", "channels": [
             {"id": 7, "topic": "/fx/from_client", "encoding": "cdr", "schemaName": STRING}]})
-        _wait(lambda: any(e.node == "/foxglove_bridge"
+        wait_until(lambda: any(e.node == "/foxglove_bridge"
                           for e in graph.graph.publishers("/fx/from_client")), 3.0,
               "the bridge's publisher for the client's channel")
         data = graph.store.serialize(graph.store.new(STRING, data="sent from foxglove"), STRING)
         client.ws.send(struct.pack("<BI", MESSAGE_DATA, 7) + data)
-        _wait(lambda: heard, 3.0, "the client's message on the graph")
+        wait_until(lambda: heard, 3.0, "the client's message on the graph")
         assert heard == ["sent from foxglove"]
         client.send({"op": "unadvertise", "channelIds": [7]})
-        _wait(lambda: not graph.graph.publishers("/fx/from_client"), 3.0,
+        wait_until(lambda: not graph.graph.publishers("/fx/from_client"), 3.0,
               "the publisher to go with the client's channel")
     finally:
         client.close()
@@ -240,7 +231,7 @@ def test_connection_graph_names_the_nodes(
                              for s in update.get("advertisedServices", [])})
             return "/fx/graphed" in published
 
-        _wait(heard_all, 5.0, "the connection graph to name /fx/graphed")
+        wait_until(heard_all, 5.0, "the connection graph to name /fx/graphed")
         assert published["/fx/graphed"] == ["/fx_talker"]
         assert services["/fx_talker/get_parameters"] == ["/fx_talker"]
     finally:
@@ -279,7 +270,7 @@ def test_bad_parameters_are_refused_with_what_is_valid(
     with pytest.raises((BridgeParameterError, ParameterError)) as caught:
         bridge_node.FoxgloveBridge(graph, argv)
     assert complaint in str(caught.value)
-    _wait(lambda: "/fx_checked" not in graph.graph.node_names(), 3.0,
+    wait_until(lambda: "/fx_checked" not in graph.graph.node_names(), 3.0,
           "the refused bridge's node to leave the graph")
 
 
@@ -301,18 +292,18 @@ def test_launch_file_serves_another_process_topic(graph: Context, talker: Node) 
                      "topic_whitelist:=['/fx/across']"], dict(os.environ))
     system.start()
     try:
-        client = _wait(lambda: _try_client(port), 20.0, "the launched bridge's port")
+        client = wait_until(lambda: _try_client(port), 20.0, "the launched bridge's port")
         try:
             channel = client.channel_of("/fx/across", timeout_s=5.0)
             assert set(client.channels) == {channel["id"]}  # the whitelist, as one argument
             client.send({"op": "subscribe",
                          "subscriptions": [{"id": 1, "channelId": channel["id"]}]})
-            _wait(lambda: any(e.node == "/foxglove_bridge"
+            wait_until(lambda: any(e.node == "/foxglove_bridge"
                               for e in graph.graph.subscriptions("/fx/across")), 5.0,
                   "the launched bridge's subscription")
             # The subscription's token can reach this process before its route does: publish
             # until the first message comes through.
-            frame = _wait(lambda: _publish_and_read(publisher, client, "across processes"),
+            frame = wait_until(lambda: _publish_and_read(publisher, client, "across processes"),
                           10.0, "a message through the launched bridge")
             assert graph.store.deserialize(frame[13:], STRING).data == "across processes"
         finally:

@@ -314,11 +314,12 @@ def positions(message: dict[str, Any], names: Iterable[str]) -> list[float]:
     return [float(by_name[name]) for name in names]
 
 
-def wait_until(condition: Any, timeout_s: float, what: str) -> None:
-    """Return once `condition()` is true; raise AssertionError naming `what` after `timeout_s`."""
+def wait_until(condition: Any, timeout_s: float, what: str) -> Any:
+    """Return `condition()` once true; raise AssertionError naming `what` after `timeout_s`."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        if condition():
-            return
+        value = condition()
+        if value:
+            return value
         time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
+    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")

@@ -4,8 +4,7 @@ viewer sends for each arm whose trajectory controller publishes its controller_s
 from __future__ import annotations
 
 import math
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -15,20 +14,11 @@ from ar4sim.graph import Context, Node
 from ar4sim.viewer.app import Viewer, ViewerOptions
 from ar4sim.viewer.errors import ViewerError
 from ar4sim.viewer.plot_panel import CONTROLLER_STATE_TYPE, JointHistory, Sample
+from system.rig import wait_until
 
 pytestmark = pytest.mark.timeout(60)
 
 JOINTS = ("joint_1", "joint_2", "joint_3")
-
-
-def _wait(condition: Callable[[], Any], timeout_s: float, what: str) -> Any:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(0.05)
-    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
 
 
 def _sample(t_s: float, k: float = 1.0) -> Sample:
@@ -113,7 +103,7 @@ def test_viewer_charts_commanded_against_measured_per_arm(
     viewer, controller, publisher = viewer_and_arm
     plots = viewer.plots
     # The viewer's own timer finds the arm by its controller_state topic.
-    arm = _wait(lambda: plots.arms.get("/left"), 5.0, "the viewer's plots of /left")
+    arm = wait_until(lambda: plots.arms.get("/left"), 5.0, "the viewer's plots of /left")
     assert arm.topic == "/left/joint_trajectory_controller/controller_state"
     with pytest.raises(ViewerError, match="no plots for '/right'; plotted: /left"):
         plots.arm("/right")
@@ -121,7 +111,7 @@ def test_viewer_charts_commanded_against_measured_per_arm(
         q = 0.05 * k
         publisher.publish(_state(controller, 3.0 + 0.01 * k, [q, 2 * q, -q],
                                  [q - 0.01, 2 * q, -q + 0.03]))
-    _wait(lambda: arm.history.version >= 20, 5.0, "the 20 states in the plot history")
+    wait_until(lambda: arm.history.version >= 20, 5.0, "the 20 states in the plot history")
     plots.tick(watched_only=False)  # as the timer does while a page is open
     assert arm.charts is not None
     commanded, errors = arm.charts
