@@ -7,7 +7,7 @@ import time
 import pytest
 
 from ar4sim.graph import Context, Node, SingleThreadedExecutor
-from ar4sim.graph.transport import TransportError, TransportSettings, endpoint_answers
+from ar4sim.graph.transport import TransportError, TransportSettings, router_port_free
 
 PUBLISHER = """
     import sys, threading
@@ -61,9 +61,9 @@ def test_graph_survives_the_process_that_opened_the_router(peer) -> None:
         # One of the long-lived survivors (this one or the spoke) takes the endpoint over.
         settings = TransportSettings.from_env(env["AR4SIM_ROUTER"])
         taken = time.monotonic()
-        while endpoint_answers(settings) is not True and time.monotonic() - taken < 5.0:
+        while router_port_free(settings) and time.monotonic() - taken < 5.0:
             time.sleep(0.05)
-        assert endpoint_answers(settings), "nobody took the router endpoint over"
+        assert not router_port_free(settings), "nobody took the router endpoint over"
         newcomer = peer(PUBLISHER.format(name="newcomer", topic="from_newcomer"), env)
         assert newcomer.wait_line("holds") == "holds False"  # it joins whoever took it
         assert wait_for("newcomer"), "the survivors and the newcomer did not meet"
@@ -208,4 +208,4 @@ def test_zenoh_config_override_and_session_file_are_read_as_rmw_zenoh_reads_them
                     'scouting: { multicast: { enabled: false } } }')
     monkeypatch.setenv("ZENOH_SESSION_CONFIG_URI", str(file))
     with Context(router_endpoint=free_endpoint()):
-        assert endpoint_answers(TransportSettings(endpoint)) is True
+        assert not router_port_free(TransportSettings(endpoint))  # the session listens

@@ -325,23 +325,6 @@ def _config_from_file(path: str) -> zenoh.Config:
                              f"{exc}") from exc
 
 
-def endpoint_answers(settings: TransportSettings, timeout_s: float = 0.2) -> bool | None:
-    """Return whether something accepts connections on the router endpoint (None: unknown).
-
-    A TCP connection is tried; refused means nothing listens there.
-    """
-    proto, host, port = _split(settings.router_endpoint)
-    if proto not in ("tcp", "tls"):
-        return None
-    try:
-        with socket.create_connection((host or "127.0.0.1", port), timeout=timeout_s):
-            return True
-    except ConnectionRefusedError:
-        return False
-    except OSError:
-        return None
-
-
 def router_port_free(settings: TransportSettings) -> bool:
     """Return whether nothing listens on the router endpoint of this host now.
 
