@@ -101,3 +101,59 @@ def test_rate_sleeps_in_sim_time() -> None:
     clock.set_ros_time_override(100_000_000)
     assert woke.wait(1.0)
     thread.join()
+
+
+def test_sim_time_nodes_share_one_way_in_and_keep_their_graph_subscriptions(ctx: Context) -> None:
+    # Each sim-time node is a /clock subscriber in the graph, as in ROS 2; the ticks reach
+    # the process once and set every clock.
+    nodes = [Node(ctx, f"sim_{i}", parameter_overrides={"use_sim_time": True}) for i in range(5)]
+    wall_node = Node(ctx, "on_wall_time")
+    clock_pub = wall_node.create_publisher("rosgraph_msgs/msg/Clock", "/clock", 10)
+    assert wall_node.count_subscribers("/clock") == 5
+    assert sorted(e.node for e in ctx.graph.subscriptions("/clock")) == [
+        f"/sim_{i}" for i in range(5)
+    ]
+    assert len(ctx._bus.topic("/clock").subscriptions) == 1
+    assert all(len([s for s in n.subscriptions if s.topic_name == "/clock"]) == 1 for n in nodes)
+    clock_pub.publish(clock_msg(ctx, 7_000_000))
+    assert [n.get_clock().now().nanoseconds for n in nodes] == [7_000_000] * 5
+    assert wall_node.get_clock().now().nanoseconds > 1_600_000_000 * 10**9
+
+    for node in nodes[:4]:
+        node.destroy_node()
+    assert ctx.graph.wait_for(lambda g: len(g.subscriptions("/clock")) == 1, 5.0)
+    clock_pub.publish(clock_msg(ctx, 9_000_000))
+    assert nodes[4].get_clock().now().nanoseconds == 9_000_000
+    # The last sim-time node leaves sim time: the process has no /clock subscriber left.
+    nodes[4].set_parameters([Parameter("use_sim_time", False)])
+    assert ctx.graph.wait_for(lambda g: not g.subscriptions("/clock"), 5.0)
+    assert ctx._bus.topic("/clock").subscriptions == ()
+    assert not clock_pub.has_subscribers
+
+
+def test_ticks_from_another_process_reach_every_sim_time_node(ctx: Context) -> None:
+    # A second Context has a session of its own: to Zenoh it is another process.
+    other = Context()
+    try:
+        nodes = [Node(ctx, f"sim_{i}", parameter_overrides={"use_sim_time": True})
+                 for i in range(3)]
+        publisher = Node(other, "world").create_publisher("rosgraph_msgs/msg/Clock", "/clock", 10)
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline:
+            publisher.publish(clock_msg(other, 123_000_000))
+            if all(n.get_clock().now().nanoseconds == 123_000_000 for n in nodes):
+                break
+            time.sleep(0.05)
+        assert [n.get_clock().now().nanoseconds for n in nodes] == [123_000_000] * 3
+        # A sample that is not a Clock is dropped and counted, the clocks keep their time.
+        feed = ctx._sim_time.feed
+        assert feed is not None
+        bad = Node(other, "bad").create_publisher("std_msgs/msg/String", "/clock", 10)
+        deadline = time.monotonic() + 10.0
+        while feed.dropped_type_mismatch == 0 and time.monotonic() < deadline:
+            bad.publish(other.store.new("std_msgs/msg/String", data="not a clock"))
+            time.sleep(0.05)
+        assert feed.dropped_type_mismatch >= 1
+        assert [n.get_clock().now().nanoseconds for n in nodes] == [123_000_000] * 3
+    finally:
+        other.close()

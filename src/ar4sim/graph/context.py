@@ -20,6 +20,7 @@ from ar4sim.graph.introspection import GraphView
 from ar4sim.graph.liveliness import EntityKind, EntityToken
 from ar4sim.graph.meeting_point import Standby
 from ar4sim.graph.ros_args import RosArgs, parse_ros_args
+from ar4sim.graph.sim_time import SimTimeFeeds
 from ar4sim.graph.transport import TransportSettings, open_session
 
 if TYPE_CHECKING:
@@ -107,6 +108,7 @@ class Context:
         self._store_lock = threading.Lock()
         self._ids = itertools.count(0)
         self._bus = IntraProcessBus()
+        self._sim_time = SimTimeFeeds(self)
         self._local_gids: set[bytes] = set()
         self._nodes: list[Node] = []
         self._lock = threading.Lock()

@@ -23,10 +23,11 @@ from ar4sim.graph.parameters import (
     SetResult,
 )
 from ar4sim.graph.publisher import Publisher
-from ar4sim.graph.qos import QoSProfile, ReliabilityPolicy, as_profile, qos_profile_services_default
+from ar4sim.graph.qos import QoSProfile, as_profile, qos_profile_services_default
 from ar4sim.graph.rate import Rate
 from ar4sim.graph.ros_args import parameter_overrides, parse_ros_args, resolve_node
 from ar4sim.graph.service import Service
+from ar4sim.graph.sim_time import ClockSubscription
 from ar4sim.graph.subscription import Subscription
 from ar4sim.graph.timer import Timer
 
@@ -35,8 +36,6 @@ if TYPE_CHECKING:
     from ar4sim.graph.executors import Executor, Waitable
 
 USE_SIM_TIME = "use_sim_time"
-CLOCK_TOPIC = "/clock"
-_CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
 
 
 def _type_name(msg_type: Any) -> str:
@@ -422,23 +421,12 @@ class Node:
 
     # -- sim time ------------------------------------------------------------------------------
 
-    def _on_clock(self, msg: Any) -> None:
-        self._clock.set_ros_time_override(
-            int(msg.clock.sec) * 1_000_000_000 + int(msg.clock.nanosec)
-        )
-
     def _apply_use_sim_time(self, enabled: bool) -> None:
         if enabled and self._clock_subscription is None:
             self._clock.enable_ros_time_override(0)
-            self._clock_subscription = Subscription(
-                self,
-                "rosgraph_msgs/msg/Clock",
-                CLOCK_TOPIC,
-                self._on_clock,
-                _CLOCK_QOS,
-                self.default_callback_group,
-                direct=True,
-            )
+            # The ticks come once per process (sim_time.py); the node keeps its subscription
+            # in the graph, as in ROS 2.
+            self._clock_subscription = ClockSubscription(self, self._clock)
             self._track(self._clock_subscription)
         elif not enabled and self._clock_subscription is not None:
             self._clock_subscription.destroy()

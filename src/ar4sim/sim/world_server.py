@@ -61,6 +61,8 @@ SPAWN_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL)
 _MIN_CLOCK_WALL_PERIOD_S = 0.001
 # While paused, /clock repeats at this wall period (s).
 _IDLE_CLOCK_PERIOD_S = 0.1
+_NEVER_NS = 1 << 62
+"""A due time no run of steps reaches."""
 
 OnRobot = Callable[[RobotControl], Any]
 
@@ -201,12 +203,14 @@ class WorldServer:
     def _next_due_ns(self) -> int:
         """Return when the next pose message (or the end of run_to_sim_time) is due."""
         until = self._run_until_ns
+        if not self.pose_pub.has_subscribers:  # no one to tell: no reason to stop the run
+            return until if until is not None else _NEVER_NS
         return self._next_pose_ns if until is None else min(self._next_pose_ns, until)
 
     def _after_step(self, world: World) -> None:
         now_ns = world.time_ns
         self._publish_clock()
-        if now_ns >= self._next_pose_ns:
+        if now_ns >= self._next_pose_ns and self.pose_pub.has_subscribers:
             self._next_pose_ns = now_ns + self._pose_period_ns
             wall = time.monotonic()
             # Unpaced, sim time outruns the wall clock: poses at most at their rate of wall

@@ -88,11 +88,42 @@ class ServerGoalHandle:
         self._in_execute = False
         self._waiters: list[Responder] = []
         self.expires_at: float | None = None
+        # Every status message lists every goal the server keeps (finished ones for the result
+        # timeout): each goal's entry is built once per state, not once per status message.
+        self._info: Any = None
+        self._status_entry: tuple[GoalStatus, Any] | None = None
 
     @property
     def goal_id_msg(self) -> Any:
         """Return the goal id as a unique_identifier_msgs/msg/UUID."""
         return uuid_msg(self._server._store, self.goal_id)
+
+    def goal_info(self) -> Any:
+        """Return the goal's action_msgs/msg/GoalInfo (id and acceptance stamp), made once.
+
+        The server's own messages share it, as every message of this process is shared with
+        its local subscribers: nobody may modify a message that was sent.
+        """
+        if self._info is None:
+            self._info = self._server._store.new(
+                "action_msgs/msg/GoalInfo",
+                goal_id=self.goal_id_msg,
+                stamp=self.stamp.to_msg(),
+            )
+        return self._info
+
+    def status_entry(self) -> Any:
+        """Return the goal's action_msgs/msg/GoalStatus as it stands, made once per state."""
+        status = self._status
+        entry = self._status_entry
+        if entry is None or entry[0] is not status:
+            entry = self._status_entry = (
+                status,
+                self._server._store.new(
+                    "action_msgs/msg/GoalStatus", goal_info=self.goal_info(), status=int(status)
+                ),
+            )
+        return entry[1]
 
     @property
     def status(self) -> GoalStatus:
@@ -329,7 +360,7 @@ class ActionServer(ActionEndpoint):
         if candidates and not canceling:
             code = CancelReturnCode.ERROR_REJECTED
         response.return_code = int(code)
-        response.goals_canceling = [self._goal_info(h) for h in canceling]
+        response.goals_canceling = [h.goal_info() for h in canceling]
         return response
 
     def _on_get_result(self, request: Any, responder: Responder) -> None:
@@ -356,19 +387,10 @@ class ActionServer(ActionEndpoint):
 
     # -- topics --------------------------------------------------------------------------------
 
-    def _goal_info(self, handle: ServerGoalHandle) -> Any:
-        return self._store.new(
-            "action_msgs/msg/GoalInfo", goal_id=handle.goal_id_msg, stamp=handle.stamp.to_msg()
-        )
-
     def _publish_status(self) -> None:
         with self._goals_lock:
             handles = list(self._goals.values())
-        statuses = [
-            self._store.new("action_msgs/msg/GoalStatus", goal_info=self._goal_info(h),
-                            status=int(h.status))
-            for h in handles
-        ]  # fmt: skip
+        statuses = [h.status_entry() for h in handles]
         if not self._destroyed:
             self._status_pub.publish(self._store.new(self._desc.status, status_list=statuses))
 
@@ -380,7 +402,7 @@ class ActionServer(ActionEndpoint):
             )
         self._feedback_pub.publish(
             self._store.new(
-                self._desc.feedback_message, goal_id=handle.goal_id_msg, feedback=feedback
+                self._desc.feedback_message, goal_id=handle.goal_info().goal_id, feedback=feedback
             )
         )
 
