@@ -16,6 +16,7 @@ import math
 import os
 import re
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, TextIO, TypeVar
@@ -306,6 +307,7 @@ def open_context() -> Iterator[Context]:
     """
     from ar4sim.graph import Context, GraphError
 
+    _warm_message_store()
     try:
         ctx = Context(visitor=True)
     except GraphError as exc:
@@ -314,6 +316,24 @@ def open_context() -> Iterator[Context]:
         yield ctx
     finally:
         ctx.close()
+
+
+def _warm_message_store() -> None:
+    """Start loading the message store (numpy, rosbags, the cached definitions) in a thread.
+
+    Opening the session and asking the graph who is there mostly waits on the network with the
+    interpreter lock free; a command needs the store right after, and a short one such as
+    `topic echo /clock --once` spends a third of its time loading it. A thread that is still
+    importing when the command gets there makes it wait for that import, not start another.
+    """
+
+    def load() -> None:
+        try:
+            message_store()
+        except Exception:  # noqa: BLE001 - the command's own call reports it
+            pass
+
+    threading.Thread(target=load, name="message store", daemon=True).start()
 
 
 def cli_node(ctx: Context, role: str, name: str | None = None) -> Node:
