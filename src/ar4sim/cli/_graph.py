@@ -299,15 +299,18 @@ def values_text(args: argparse.Namespace, dest: str) -> str:
 
 
 @contextlib.contextmanager
-def open_context() -> Iterator[Context]:
+def open_context(*, needs_store: bool = False) -> Iterator[Context]:
     """Yield a graph Context joined to the router this host runs (ROS_DOMAIN_ID, AR4SIM_ROUTER).
 
     A command is a visitor: it holds the meeting point only while nobody else does, and never
-    takes it over from a process that left.
+    takes it over from a process that left. A command that will publish, subscribe or call says
+    `needs_store`: the message store then loads while the session opens. One that only reads
+    the graph (`list`, `info`, `type`) does not pay for it.
     """
     from ar4sim.graph import Context, GraphError
 
-    _warm_message_store()
+    if needs_store:
+        _warm_message_store()
     try:
         ctx = Context(visitor=True)
     except GraphError as exc:

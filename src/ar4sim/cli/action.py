@@ -132,7 +132,7 @@ def _send_goal(args: argparse.Namespace) -> int:
     type_name = _graph.resolve_type(store, args.action_type, "action")
     values = _graph.parse_values(_graph.values_text(args, "goal"), "GOAL")
     goal = _graph.fill(store, f"{type_name}_Goal", values, "GOAL")
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         from ar4sim.graph import ActionClient, GoalStatus, SingleThreadedExecutor
 
         # Looked up before our own client is an action of that name.

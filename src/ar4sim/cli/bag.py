@@ -265,7 +265,7 @@ def _record(args: argparse.Namespace) -> int:
             # ros2's words; checked before joining the graph, so nothing is started for it.
             raise CommandFailedError(f"Output folder '{output}' already exists.")
         add_console_handler()  # the recorder's lines, as ros2 bag record prints them
-        with _graph.open_context() as ctx, _stop_on_signals() as stop:
+        with _graph.open_context(needs_store=True) as ctx, _stop_on_signals() as stop:
             writer = BagWriter(output, options, store=ctx.store, custom_data=custom)
             recorder = Recorder(ctx, writer, selection, qos_overrides=overrides,
                                 use_sim_time=args.use_sim_time,
@@ -316,7 +316,7 @@ def _play(args: argparse.Namespace) -> int:
             if missing:
                 raise UsageError(f"topics not in the bag: {', '.join(missing)}; it holds: "
                                  + ", ".join(t.name for t in reader.metadata.topics))
-        with _graph.open_context() as ctx, _stop_on_signals() as stop:
+        with _graph.open_context(needs_store=True) as ctx, _stop_on_signals() as stop:
             player = Player(ctx, reader, options, qos_overrides=overrides,
                             node_name=args.node_name)
             try:

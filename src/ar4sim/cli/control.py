@@ -141,7 +141,7 @@ def _managers(ctx: Context) -> list[str]:
 
 
 def _with_graph(args: argparse.Namespace, service: str, **fields: Any) -> Any:
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         return _call(ctx, args, service, **fields)
 
 
@@ -268,7 +268,7 @@ def _to_state(ctx: Context, args: argparse.Namespace, name: str, target: str) ->
 
 
 def _load_controller(args: argparse.Namespace) -> int:
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         if not _call(ctx, args, "load_controller", name=args.controller_name).ok:
             raise CommandFailedError(
                 f"Error loading controller {args.controller_name}, check "
@@ -281,13 +281,13 @@ def _load_controller(args: argparse.Namespace) -> int:
 
 
 def _set_controller_state(args: argparse.Namespace) -> int:
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         _to_state(ctx, args, args.controller_name, args.state)
     return EXIT_OK
 
 
 def _switch_controllers(args: argparse.Namespace) -> int:
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         response = _switch(
             ctx,
             args,

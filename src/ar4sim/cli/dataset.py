@@ -107,7 +107,7 @@ def _record(args: argparse.Namespace) -> int:
         topics = _topics(args)
         options = RecorderOptions(topics, args.fps, args.task, args.output, args.robot_type,
                                   args.num_episodes)
-    with _graph.open_context() as ctx, _dataset_errors(), _stop_on_sigterm():
+    with _graph.open_context(needs_store=True) as ctx, _dataset_errors(), _stop_on_sigterm():
         node = Node(ctx, NODE_NAME)
         _graph.print_line(
             f"recording {topics.namespace} at {args.fps} fps into {args.output}; "
@@ -192,7 +192,7 @@ def _replay(args: argparse.Namespace) -> int:
     with _dataset_errors():
         episode = load_episode(args.dataset, args.episode)
         namespace = arm_namespace(args.arm)
-    with _graph.open_context() as ctx, _dataset_errors():
+    with _graph.open_context(needs_store=True) as ctx, _dataset_errors():
         node = _graph.cli_node(ctx, "dataset_replay")
         replayer = Replayer(node, namespace)
         executor = MultiThreadedExecutor(num_threads=3)

@@ -32,7 +32,7 @@ def _save(args: argparse.Namespace) -> int:
     from ar4sim.sim.render import RenderError, write_png
 
     topic = _graph.absolute_name(args.topic)
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         def typed() -> str | None:
             types = {p.type_name for p in ctx.graph.publishers(topic)}
             return next(iter(types)) if types else None

@@ -93,7 +93,7 @@ def _nodes(args: argparse.Namespace) -> int:
 
 
 def _get(args: argparse.Namespace) -> int:
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         _graph.discover(ctx, args.spin_time)
         names = [_node(ctx, args.node_name)] if args.node_name else lifecycle_nodes(ctx)
         for name in names:
@@ -110,7 +110,7 @@ def _transitions(ctx: Context, node_name: str, whole: bool) -> list[Any]:
 
 
 def _set(args: argparse.Namespace) -> int:
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         _graph.discover(ctx, args.spin_time)
         name = _node(ctx, args.node_name)
         offered = _transitions(ctx, name, whole=False)
@@ -136,7 +136,7 @@ def _set(args: argparse.Namespace) -> int:
 
 
 def _list(args: argparse.Namespace) -> int:
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         _graph.discover(ctx, args.spin_time)
         for d in _transitions(ctx, _node(ctx, args.node_name), whole=args.all):
             print_line(f"- {d.transition.label} [{d.transition.id}]")

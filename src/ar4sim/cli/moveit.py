@@ -85,7 +85,7 @@ def namespace_of(arm: str) -> str:
 def _run(args: argparse.Namespace) -> int:
     namespace = namespace_of(args.arm)
     store = _graph.message_store()
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         from ar4sim.graph import ActionClient, SingleThreadedExecutor
 
         node = _graph.cli_node(ctx, "moveit")

@@ -229,7 +229,7 @@ def _session(ctx: Context) -> Node:
 @contextmanager
 def _parameter_client(target: str, timeout_s: float) -> Iterator[_ParameterClient]:
     """Yield a client of node `target`'s parameter services once the graph shows the node."""
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         wait_for_node(ctx, target, timeout_s)
         node = _session(ctx)
         try:
@@ -250,7 +250,7 @@ def _list(args: argparse.Namespace) -> int:
             raise UsageError(
                 f"--filter '{args.filter}' is not a regular expression: {exc}"
             ) from None
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         if args.node_name:
             targets = [_absolute_node(args.node_name)]
             wait_for_node(ctx, targets[0], args.timeout)

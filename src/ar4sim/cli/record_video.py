@@ -120,7 +120,7 @@ def _record(args: argparse.Namespace) -> int:
         )
     timeout = 10.0 if args.timeout is None else float(args.timeout)
     frames = max(1, round(args.duration * args.fps))
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         try:
             name = world_to_draw(ctx, args.world, args.timeout)
             world = RemoteWorld(_graph.cli_node(ctx, "record_video"), name)

@@ -118,7 +118,7 @@ def _call(args: argparse.Namespace) -> int:
     values = _graph.parse_values(_graph.values_text(args, "values"), "VALUES")
     request = _graph.fill(store, f"{type_name}_Request", values, "VALUES")
     period_s = None if args.rate is None else 1.0 / args.rate
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         # Looked up before our own client is a service of that name.
         close = _graph.closest_text(name, dict(ctx.graph.service_names_and_types()))
         node = _graph.cli_node(ctx, "requester")

@@ -121,7 +121,7 @@ def _snapshot(args: argparse.Namespace) -> int:
     from ar4sim.viewer.remote_world import RemoteWorld
 
     timeout = ANSWER_TIMEOUT_S if args.timeout is None else float(args.timeout)
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         try:
             name = world_to_draw(ctx, args.world, args.timeout)
             world = RemoteWorld(_graph.cli_node(ctx, "snapshot"), name)

@@ -422,7 +422,7 @@ def _echo(args: argparse.Namespace) -> int:
             ),
         )
     started = time.monotonic()
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         from ar4sim.graph import SingleThreadedExecutor
 
         type_name = _topic_type(ctx, name, args.message_type, args.timeout, _ECHO_HINT)
@@ -538,7 +538,7 @@ def _pub(args: argparse.Namespace) -> int:
     if wait_for == 0 and args.timeout is not None:
         raise UsageError("--timeout/--max-wait-time-secs only applies with -w, --once or --times")
     period_s = 1.0 / args.rate
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         node = _graph.cli_node(ctx, "pub", args.node_name)
         try:
             publisher = node.create_publisher(type_name, name, _qos_from_args(args, None))
@@ -677,7 +677,7 @@ def format_rate(rate: float, min_s: float, max_s: float, std_s: float, window: i
 def _hz(args: argparse.Namespace) -> int:
     name = _graph.absolute_name(args.topic_name)
     started = time.monotonic()
-    with _graph.open_context() as ctx:
+    with _graph.open_context(needs_store=True) as ctx:
         from ar4sim.graph import SingleThreadedExecutor
         from ar4sim.graph.qos import qos_profile_sensor_data
 
