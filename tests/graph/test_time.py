@@ -150,10 +150,10 @@ def test_ticks_from_another_process_reach_every_sim_time_node(ctx: Context) -> N
         assert feed is not None
         bad = Node(other, "bad").create_publisher("std_msgs/msg/String", "/clock", 10)
         deadline = time.monotonic() + 10.0
-        while feed.dropped_type_mismatch == 0 and time.monotonic() < deadline:
+        while feed.subscription.dropped_type_mismatch == 0 and time.monotonic() < deadline:
             bad.publish(other.store.new("std_msgs/msg/String", data="not a clock"))
             time.sleep(0.05)
-        assert feed.dropped_type_mismatch >= 1
+        assert feed.subscription.dropped_type_mismatch >= 1
         assert [n.get_clock().now().nanoseconds for n in nodes] == [123_000_000] * 3
     finally:
         other.close()

@@ -108,7 +108,7 @@ class Context:
         self._store_lock = threading.Lock()
         self._ids = itertools.count(0)
         self._bus = IntraProcessBus()
-        self._sim_time = SimTimeFeeds(self)
+        self._sim_time = SimTimeFeeds()
         self._local_gids: set[bytes] = set()
         self._nodes: list[Node] = []
         self._lock = threading.Lock()

@@ -14,14 +14,12 @@ from __future__ import annotations
 import threading
 from typing import TYPE_CHECKING, Any
 
-from ar4sim.graph.keyexpr import any_type_key, type_of_key
-from ar4sim.graph.liveliness import EntityKind, ros_type_name
+from ar4sim.graph.liveliness import EntityKind
 from ar4sim.graph.qos import QoSProfile, ReliabilityPolicy
-from ar4sim.graph.subscription import Subscription, should_warn
+from ar4sim.graph.subscription import Subscription
 
 if TYPE_CHECKING:
     from ar4sim.graph.clock import Clock
-    from ar4sim.graph.context import Context
     from ar4sim.graph.node import Node
 
 CLOCK_TOPIC = "/clock"
@@ -33,35 +31,20 @@ CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
 class SimTimeFeed:
     """The /clock subscription of one Context, setting the clocks attached to it.
 
-    It stands on the intra-process bus like a subscription (publishers of this process hand it
-    the message object) and has one Zenoh subscriber for other processes. It exists while at
-    least one clock is attached, so a process without sim-time nodes has no /clock subscriber.
+    One `Subscription` that the graph does not show (its nodes show theirs): publishers of this
+    process hand it the message object, other processes' ticks come through its one Zenoh
+    subscriber, and a malformed tick or one of another type is dropped and counted there. It
+    exists while at least one clock is attached, so a process without sim-time nodes has no
+    /clock subscriber.
     """
 
-    topic_name = CLOCK_TOPIC
-    msg_type = CLOCK_TYPE
-    raw = False
-    form = None
-
-    def __init__(self, context: Context, node: Node) -> None:
-        import zenoh
-
-        self._context = context
-        self._store = context.store
-        store = self._store
-        self._suffix = f"/{store.dds_type_name(CLOCK_TYPE)}/{store.type_hash(CLOCK_TYPE)}"
-        # Warnings (a malformed tick, a publisher of another type) go to the log of the node
-        # that brought the feed up; they were per node before, one line per process is enough.
-        self._logger = node.get_logger()
+    def __init__(self, node: Node) -> None:
         self._clocks: tuple[Clock, ...] = ()
-        self.received_count = 0
-        self.dropped_malformed = 0
-        self.dropped_type_mismatch = 0
-        context._bus.add_subscription(self)  # type: ignore[arg-type]
-        self._zsub = context.session.declare_subscriber(
-            any_type_key(context.domain_id, CLOCK_TOPIC),
-            self._on_sample,
-            allowed_origin=zenoh.Locality.REMOTE,
+        # Warnings go to the log of the node that brought the feed up: one line per process.
+        self._logger = node.get_logger()
+        self.subscription = Subscription(
+            node, CLOCK_TYPE, CLOCK_TOPIC, self._tick, CLOCK_QOS, node.default_callback_group,
+            direct=True, announce=False,
         )
 
     @property
@@ -79,14 +62,11 @@ class SimTimeFeed:
         return not self._clocks
 
     def close(self) -> None:
-        """Leave the bus and undeclare the Zenoh subscriber."""
-        self._context._bus.remove_subscription(self)  # type: ignore[arg-type]
-        self._zsub.undeclare()
-
-    # -- arrival (any thread; never raises) -----------------------------------------------------
+        """Stop receiving: leave the bus and undeclare the Zenoh subscriber."""
+        self.subscription.destroy()
 
     def _tick(self, msg: Any) -> None:
-        self.received_count += 1
+        """Set every attached clock to the tick's time (in the thread that delivers it)."""
         stamp = msg.clock
         nanoseconds = stamp.sec * 1_000_000_000 + stamp.nanosec
         for clock in self._clocks:
@@ -95,48 +75,11 @@ class SimTimeFeed:
             except Exception:  # a jump callback of a user's clock: the other clocks still tick
                 self._logger.error("a sim-time clock's jump callback raised", exc_info=True)
 
-    def _deliver_local(self, msg: Any, msg_type: str) -> None:
-        if msg_type != CLOCK_TYPE:
-            self._type_mismatch(msg_type, "this process")
-            return
-        self._tick(msg)
-
-    def _enqueue(self, msg: Any, info: Any = None) -> None:
-        """Take a message already read (a bag played in this process hands its ticks here)."""
-        self._tick(msg)
-
-    def _on_sample(self, sample: Any) -> None:
-        try:
-            key = str(sample.key_expr)
-            if not key.endswith(self._suffix):
-                dds_type, _ = type_of_key(key)
-                self._type_mismatch(ros_type_name(dds_type), "another process")
-                return
-            msg = self._store.deserialize(sample.payload.to_bytes(), CLOCK_TYPE)
-        except Exception as exc:
-            self.dropped_malformed += 1
-            if should_warn(self.dropped_malformed):
-                self._logger.warning(
-                    f"dropped a malformed {CLOCK_TYPE} sample on {CLOCK_TOPIC} "
-                    f"({self.dropped_malformed} so far): {exc}"
-                )
-            return
-        self._tick(msg)
-
-    def _type_mismatch(self, other_type: str, where: str) -> None:
-        self.dropped_type_mismatch += 1
-        if should_warn(self.dropped_type_mismatch):
-            self._logger.warning(
-                f"topic {CLOCK_TOPIC}: a publisher in {where} sends {other_type}, sim time "
-                f"takes {CLOCK_TYPE}; message dropped ({self.dropped_type_mismatch} so far)"
-            )
-
 
 class SimTimeFeeds:
     """A Context's feed, brought up with its first sim-time clock and closed with its last."""
 
-    def __init__(self, context: Context) -> None:
-        self._context = context
+    def __init__(self) -> None:
         self._lock = threading.Lock()
         self._feed: SimTimeFeed | None = None
 
@@ -149,7 +92,7 @@ class SimTimeFeeds:
         """Make `clock` (of `node`) follow this process's /clock."""
         with self._lock:
             if self._feed is None:
-                self._feed = SimTimeFeed(self._context, node)
+                self._feed = SimTimeFeed(node)
             self._feed.attach(clock)
 
     def detach(self, clock: Clock) -> None:
@@ -193,7 +136,7 @@ class ClockSubscription(Subscription):
     def received_count(self) -> int:  # type: ignore[override]
         """Return how many ticks this process's feed has taken (shared by its nodes)."""
         feed = self.node.context._sim_time.feed
-        return feed.received_count if feed is not None else 0
+        return feed.subscription.received_count if feed is not None else 0
 
     def _take(self) -> None:
         return None  # ticks set the clock where they arrive; nothing waits in a queue
@@ -207,5 +150,6 @@ class ClockSubscription(Subscription):
             return
         self._destroyed = True
         self.node.context._sim_time.detach(self._clock)
-        self._token.undeclare()
+        if self._token is not None:
+            self._token.undeclare()
         self.node._forget(self)

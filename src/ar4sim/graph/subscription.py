@@ -45,7 +45,13 @@ class Subscription:
         form: type | None = None,
         raw: bool = False,
         message_info: bool = False,
+        announce: bool = True,
     ) -> None:
+        """Subscribe `callback` to `topic_name`.
+
+        Without `announce` the subscription receives but declares no token: the graph does
+        not show it (a process's shared /clock subscription, whose nodes show their own).
+        """
         import zenoh
 
         store = node.context.store
@@ -77,7 +83,7 @@ class Subscription:
         self._local_gids = ctx._local_gids
         self._token = node._declare_entity_token(
             EntityKind.SUBSCRIPTION, topic_name, self._dds_type, self._hash, self.qos
-        )
+        ) if announce else None
         self._zsub: Any
         if self.qos.transient_local:
             import zenoh.ext as zext
@@ -218,5 +224,6 @@ class Subscription:
         self._destroyed = True
         self.node.context._bus.remove_subscription(self)
         self._zsub.undeclare()
-        self._token.undeclare()
+        if self._token is not None:
+            self._token.undeclare()
         self.node._forget(self)
