@@ -10,11 +10,9 @@ A configuration file (`--config`, else `ZENOH_ROUTER_CONFIG_URI`) replaces those
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph.transport import (
@@ -23,6 +21,9 @@ from ar4sim.graph.transport import (
     TransportError,
     apply_override,
     check_endpoint,
+    config_from_file,
+    config_path,
+    insert_entries,
 )
 
 if TYPE_CHECKING:
@@ -59,43 +60,40 @@ class RouterSettings:
               connect: Sequence[str] = (), security: RouterSecurity | None = None,
               ) -> RouterSettings:
         """Return checked settings; the environment fills what the arguments leave out."""
-        config_file = config_file or os.environ.get(ROUTER_CONFIG_ENV) or None
-        if config_file is not None and not Path(config_file.removeprefix("file://")).is_file():
-            raise TransportError(f"router configuration {config_file!r}: no such file")
-        listen = tuple(listen) or (() if config_file else (DEFAULT_ROUTER,))
+        file = config_file or os.environ.get(ROUTER_CONFIG_ENV) or None
+        if file is not None:
+            config_path(file, _what(file))
+        listen = tuple(listen) or (() if file else (DEFAULT_ROUTER,))
         for endpoint in (*listen, *connect):
             check_endpoint(endpoint, "--listen/--connect")
         from ar4sim.graph.security import RouterSecurity
 
         # Checked even without security settings: a tls/ endpoint needs a certificate.
         (security or RouterSecurity()).check(listen)
-        return cls(listen, config_file, os.environ.get(OVERRIDE_ENV, ""), security,
-                   tuple(connect))
+        return cls(listen, file, os.environ.get(OVERRIDE_ENV, ""), security, tuple(connect))
 
     def zenoh_config(self) -> zenoh.Config:
         """Return the router's Zenoh configuration."""
         import zenoh
 
         if self.config_file is not None:
-            path = self.config_file.removeprefix("file://")
-            try:
-                config = zenoh.Config.from_file(path)
-            except Exception as exc:
-                raise TransportError(f"router configuration {path!r}: {exc}") from exc
-            config.insert_json5("mode", json.dumps("router"))
+            config = config_from_file(self.config_file, _what(self.config_file))
+            insert_entries(config, {"mode": "router"})
         else:
             config = zenoh.Config()
-            for key, value in ROUTER_DEFAULTS.items():
-                config.insert_json5(key, json.dumps(value))
+            insert_entries(config, ROUTER_DEFAULTS)
         if self.listen:
-            config.insert_json5("listen/endpoints", json.dumps(list(self.listen)))
+            insert_entries(config, {"listen/endpoints": list(self.listen)})
         if self.connect:
-            config.insert_json5("connect/endpoints", json.dumps(list(self.connect)))
+            insert_entries(config, {"connect/endpoints": list(self.connect)})
         if self.security is not None:
-            for key, value in self.security.entries().items():
-                config.insert_json5(key, json.dumps(value))
+            insert_entries(config, self.security.entries())
         apply_override(config, self.override)
         return config
+
+
+def _what(path: str) -> str:
+    return f"router configuration {path!r}"
 
 
 class Router:

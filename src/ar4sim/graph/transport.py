@@ -32,6 +32,7 @@ import json
 import logging
 import os
 import socket
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -176,10 +177,17 @@ def is_local_host(host: str) -> bool:
             return False
     if address.is_loopback or address.is_unspecified:
         return True
-    family = socket.AF_INET6 if address.version == 6 else socket.AF_INET
+    return _binds(host, 0)  # only an address of one of this host's interfaces binds
+
+
+def _binds(host: str, port: int, *, reuse_address: bool = False) -> bool:
+    """Return whether a TCP socket can bind `host`:`port` now (and let it go at once)."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
     with socket.socket(family, socket.SOCK_STREAM) as probe:
+        if reuse_address:
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
-            probe.bind((host, 0))  # only an address of one of this host's interfaces binds
+            probe.bind((host, port))
         except OSError:
             return False
     return True
@@ -257,16 +265,20 @@ def _config(mode: str, listen: list[str], connect: list[str]) -> zenoh.Config:
         # pass around what the router enforces.
         entries["scouting/gossip/autoconnect"] = {"router": [], "peer": ["router", "peer"],
                                                   "client": ["router"]}
+    insert_entries(config, entries)
+    return config
+
+
+def insert_entries(config: zenoh.Config, entries: Mapping[str, Any]) -> None:
+    """Set each `key/path` of `entries` in `config` to its value (written as JSON)."""
     for key, value in entries.items():
         config.insert_json5(key, json.dumps(value))
-    return config
 
 
 def _open(config: zenoh.Config, settings: TransportSettings) -> zenoh.Session:
     import zenoh
 
-    for key, value in settings.security_entries().items():
-        config.insert_json5(key, json.dumps(value))
+    insert_entries(config, settings.security_entries())
     apply_override(config, settings.config_override)
     return zenoh.open(config)
 
@@ -276,7 +288,9 @@ def open_session(settings: TransportSettings) -> tuple[zenoh.Session, bool]:
     import zenoh
 
     if settings.session_config_file:
-        return _open(_config_from_file(settings.session_config_file), settings), False
+        path = settings.session_config_file
+        config = config_from_file(path, f"{SESSION_CONFIG_ENV}={path!r}")
+        return _open(config, settings), False
     if settings.joins_as_client():
         try:
             return _open(_config("client", [], [settings.router_endpoint]), settings), False
@@ -312,17 +326,23 @@ def open_session(settings: TransportSettings) -> tuple[zenoh.Session, bool]:
     return session, False
 
 
-def _config_from_file(path: str) -> zenoh.Config:
-    import zenoh
-
+def config_path(path: str, what: str) -> Path:
+    """Return the file a configuration path names (`file://` allowed); `what` names it in errors."""
     file = Path(path.removeprefix("file://"))
     if not file.is_file():
-        raise TransportError(f"{SESSION_CONFIG_ENV}={path!r}: no such file")
+        raise TransportError(f"{what}: no such file")
+    return file
+
+
+def config_from_file(path: str, what: str) -> zenoh.Config:
+    """Return the Zenoh configuration (JSON5) of the file at `path`, checked."""
+    import zenoh
+
+    file = config_path(path, what)
     try:
         return zenoh.Config.from_file(str(file))
     except Exception as exc:
-        raise TransportError(f"{SESSION_CONFIG_ENV}={path!r}: not a Zenoh configuration: "
-                             f"{exc}") from exc
+        raise TransportError(f"{what}: not a Zenoh configuration: {exc}") from exc
 
 
 def router_port_free(settings: TransportSettings) -> bool:
@@ -332,13 +352,4 @@ def router_port_free(settings: TransportSettings) -> bool:
     connection reaches the holder, so watching costs it nothing.
     """
     proto, host, port = _split(settings.router_listen_endpoint())
-    if proto != "tcp":
-        return False
-    family = socket.AF_INET6 if ":" in host else socket.AF_INET
-    with socket.socket(family, socket.SOCK_STREAM) as probe:
-        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        try:
-            probe.bind((host, port))
-        except OSError:
-            return False
-    return True
+    return proto == "tcp" and _binds(host, port, reuse_address=True)
