@@ -10,6 +10,7 @@ extensions that expose more tags, come from the entry point groups ROS 2 uses
 from __future__ import annotations
 
 import importlib.metadata as importlib_metadata
+import io
 import itertools
 import os
 import traceback
@@ -285,9 +286,11 @@ class Parser:
             path = os.fsdecode(file)
             if not os.path.isfile(path):
                 raise LaunchFileNotFoundError(f"launch file not found: {path}")
-            read_text(path)  # a file that is not UTF-8 is refused once, with its line
-            with open(path, encoding="utf-8") as handle:
-                return cls._load_from(handle, parsers)
+            # Read once (a file that is not UTF-8 is refused here, with its line); each
+            # front-end tried reads the same text, by its file's name.
+            handle = io.StringIO(read_text(path))
+            handle.name = path
+            return cls._load_from(handle, parsers)
         return cls._load_from(file, parsers)
 
     @classmethod
