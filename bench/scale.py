@@ -24,14 +24,13 @@ import os
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 from typing import Any
 
 from arm_client import TRAJECTORY_S  # siblings; `python bench/scale.py` puts bench/ first
 from startup import isolate_graph
-from system_rig import ArmClient, ClockWatch, Launch, span
+from system_rig import ArmClient, ClockWatch, Launch, span, watched_clock
 
 COUNTS = [int(n) for n in os.environ.get("BENCH_ARMS", "2,8,32").split(",")]
 WINDOW_S = float(os.environ.get("BENCH_WINDOW_S", "5"))
@@ -169,23 +168,12 @@ def cost_growth(results: list[dict[str, Any]]) -> float | None:
 
 def main() -> int:
     isolate_graph()
-    from ar4sim.graph import Context, Node, SingleThreadedExecutor
-
     results = []
     with tempfile.TemporaryDirectory(prefix="ar4sim-scale-bench-") as folder:
         os.environ["AR4SIM_LOG_DIR"] = str(Path(folder) / "log")
-        context = Context()
-        executor = SingleThreadedExecutor()
-        try:
-            node = Node(context, "scale_bench")
-            clock = ClockWatch(node)
-            executor.add_node(node)
-            threading.Thread(target=executor.spin, daemon=True).start()
+        with watched_clock("scale_bench") as clock:
             for count in COUNTS:
                 results.append(measure(clock, count, Path(folder)))
-        finally:
-            executor.shutdown()
-            context.close()
     print(json.dumps({"scale": results, "cost_per_arm_growth": cost_growth(results),
                       "window_s": WINDOW_S, "goal": GOAL}))
     return 1 if any("error" in r for r in results) else 0
