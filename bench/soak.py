@@ -120,7 +120,6 @@ def soak(clock: ClockWatch, minutes: float, work: Path) -> dict[str, Any]:
     total_s = minutes * 60.0
     window_s = min(WARM_UP_MINUTES, minutes / 2) * 60.0
     samples: list[list[float]] = []
-    status: dict[float, tuple[float, int]] = {}
     clocks: dict[float, ClockSample] = {}
     recorder = None
     with Launch(["annin_ar4_multi_arm", "gazebo.launch.py"]) as launch:
@@ -135,8 +134,7 @@ def soak(clock: ClockWatch, minutes: float, work: Path) -> dict[str, Any]:
                     time.sleep(max(0.0, start + tick - time.monotonic()))
                     alive(launch=launch.proc, client=client.proc, recorder=recorder.proc)
                     rss, threads = process_status(launch.proc.pid)
-                    status[tick] = (round(rss, 1), threads)
-                    samples.append([round(tick, 1), round(rss, 1), threads])
+                    samples.append([tick, round(rss, 1), threads])
                     clock.take()  # only the latest matters; dropped so the bench stays small
                     if clock.latest is None:
                         raise RuntimeError("no /clock message yet: is the world running?")
@@ -152,6 +150,7 @@ def soak(clock: ClockWatch, minutes: float, work: Path) -> dict[str, Any]:
     if empty or missing:
         raise RuntimeError(f"the bag lacks messages of {missing + empty}")
 
+    status = {tick: (rss, threads) for tick, rss, threads in samples}
     first, warm, last = status[0.0], status[window_s], status[total_s]
     minute_edges = [t for t in clocks if t % 60.0 == 0.0] + ([total_s] if total_s % 60 else [])
     rss_growth = growth(warm[0], last[0])
@@ -169,7 +168,7 @@ def soak(clock: ClockWatch, minutes: float, work: Path) -> dict[str, Any]:
         "bag_mb": round(reader.size_bytes / 2**20, 2),
         "bag_messages": reader.metadata.message_count,
         "goals_done": report["goals_done"],
-        "samples": samples,
+        "samples": [[round(tick, 1), rss, threads] for tick, rss, threads in samples],
         "flat": rss_growth <= GROWTH_MAX and threads_growth <= GROWTH_MAX,
         "rtf_steady": abs(rtf_last / rtf_first - 1.0) <= RTF_DRIFT_MAX,
     }
