@@ -225,3 +225,86 @@ def test_in_process_server_result_kept_then_expired(ctx: Context) -> None:
     finally:
         executor.shutdown()
         thread.join(2.0)
+
+
+def _clock_at(ctx: Context, seconds: int) -> object:
+    stamp = ctx.store.new("builtin_interfaces/msg/Time", sec=seconds, nanosec=0)
+    return ctx.store.new("rosgraph_msgs/msg/Clock", clock=stamp)
+
+
+def test_results_expire_on_the_server_nodes_sim_clock_counted_from_acceptance(
+    ctx: Context,
+) -> None:
+    # rcl_action: a finished goal goes when the server's clock (sim time here) has passed its
+    # acceptance stamp by result_timeout; wall time does not count.
+    node = Node(ctx, "sim_server", parameter_overrides={"use_sim_time": True})
+    clock_pub = Node(ctx, "world").create_publisher("rosgraph_msgs/msg/Clock", "/clock", 10)
+    clock_pub.publish(_clock_at(ctx, 100))
+    finish = threading.Event()
+
+    def execute(goal: object) -> object:
+        finish.wait(5.0)
+        goal.succeed()  # type: ignore[attr-defined]
+        return ctx.store.new(FIB + "_Result", sequence=[1])
+
+    server = ActionServer(node, FIB, "kept", execute, callback_group=ReentrantCallbackGroup(),
+                          result_timeout=10.0)
+    client = ActionClient(node, FIB, "kept")
+    executor = MultiThreadedExecutor(num_threads=3)
+    executor.add_node(node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    try:
+        assert client.wait_for_server(5.0)
+        sent = client.send_goal_async(ctx.store.new(FIB + "_Goal", order=1))
+        assert sent.wait(5.0)
+        handle = sent.result()
+        assert handle is not None and handle.accepted
+        result = handle.get_result_async()
+        clock_pub.publish(_clock_at(ctx, 106))  # running 6 s of sim time, then done
+        finish.set()
+        assert result.wait(5.0)
+        assert result.result().status == GoalStatus.SUCCEEDED  # type: ignore[union-attr]
+        time.sleep(0.3)  # wall time passes; the sim clock stands at 106 s
+        assert len(server.goal_handles()) == 1
+        clock_pub.publish(_clock_at(ctx, 109))  # 9 s after acceptance: kept
+        time.sleep(0.2)
+        assert len(server.goal_handles()) == 1
+        clock_pub.publish(_clock_at(ctx, 111))  # 11 s after acceptance: gone
+        deadline = time.monotonic() + 3.0
+        while server.goal_handles() and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert server.goal_handles() == []
+    finally:
+        executor.shutdown()
+        thread.join(2.0)
+
+
+def test_a_goal_that_ran_past_the_result_timeout_expires_once_done_its_result_delivered(
+    ctx: Context,
+) -> None:
+    node = Node(ctx, "slow_server")
+
+    def execute(goal: object) -> object:
+        time.sleep(0.3)  # longer than the timeout below
+        goal.succeed()  # type: ignore[attr-defined]
+        return ctx.store.new(FIB + "_Result", sequence=[2])
+
+    server = ActionServer(node, FIB, "slow", execute, callback_group=ReentrantCallbackGroup(),
+                          result_timeout=0.1)
+    client = ActionClient(node, FIB, "slow")
+    executor = MultiThreadedExecutor(num_threads=3)
+    executor.add_node(node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    try:
+        assert client.wait_for_server(5.0)
+        result = client.send_goal(ctx.store.new(FIB + "_Goal", order=1), timeout_s=5.0)
+        assert result.status == GoalStatus.SUCCEEDED and list(result.result.sequence) == [2]
+        deadline = time.monotonic() + 2.0
+        while server.goal_handles() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert server.goal_handles() == []
+    finally:
+        executor.shutdown()
+        thread.join(2.0)

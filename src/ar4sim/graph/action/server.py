@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import collections
 import threading
-import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -37,10 +36,12 @@ if TYPE_CHECKING:
     from ar4sim.graph.node import Node
 
 DEFAULT_RESULT_TIMEOUT_S = 10.0
-"""How long a finished goal's result is kept: rcl_action's default options (10 s in current rcl,
-15 minutes in old releases), which the C++ servers this stands in for (the controllers',
-move_group's) use. rclpy's ActionServer keeps its own 900 s (`ar4sim.rclpy.action`). A server
-that finishes goals back to back holds this many seconds of them, each in every status message.
+"""How long a finished goal is kept, counted as rcl_action counts it: from the goal's acceptance
+stamp, on the server node's clock (sim time when the node has use_sim_time). rcl_action's
+default options hold 10 s (15 minutes in old releases), which the C++ servers this stands in for
+(the controllers', move_group's) use; rclpy's ActionServer keeps its own 900 s
+(`ar4sim.rclpy.action`). A server that finishes goals back to back lists this many seconds of
+them in every status message.
 """
 
 
@@ -87,7 +88,6 @@ class ServerGoalHandle:
         self._result_ready = False
         self._in_execute = False
         self._waiters: list[Responder] = []
-        self.expires_at: float | None = None
         # Every status message lists every goal the server keeps (finished ones for the result
         # timeout): each goal's entry is built once per state, not once per status message.
         self._info: Any = None
@@ -187,9 +187,9 @@ class ServerGoalHandle:
                 return
             self._result, self._result_ready = result, True
             waiters, self._waiters = self._waiters, []
-            self.expires_at = time.monotonic() + server.result_timeout
         for responder in waiters:
             server._answer_result(responder, self)
+        server._goal_done()
 
     def _add_waiter(self, responder: Responder) -> None:
         with self._lock:
@@ -256,10 +256,11 @@ class ActionServer(ActionEndpoint):
         for entity in self._endpoints:
             node._track(entity)
         node._track(self)
+        # As rcl_action's expire timer: on the node's clock, set to fire when the next finished
+        # goal expires, canceled while none is finished (so an idle server never wakes).
         self._expiry_timer = node.create_timer(
-            max(0.05, min(1.0, result_timeout / 4)), self._expire, callback_group=group,
-            clock=_steady_clock(),
-        )  # fmt: skip
+            max(result_timeout, 1e-9), self._expire, callback_group=group, autostart=False
+        )
 
     # -- executor side -------------------------------------------------------------------------
 
@@ -407,16 +408,37 @@ class ActionServer(ActionEndpoint):
         )
 
     def _expire(self) -> None:
-        now = time.monotonic()
+        now_ns = self._expiry_timer.clock.now_ns()
+        timeout_ns = round(self.result_timeout * 1e9)
         with self._goals_lock:
             expired = [
                 gid for gid, h in self._goals.items()
-                if h.expires_at is not None and h.expires_at <= now
+                if h._result_ready and now_ns - h.stamp.nanoseconds > timeout_ns
             ]  # fmt: skip
             for gid in expired:
                 del self._goals[gid]
+        self._goal_done()
         if expired:
             self._publish_status()
+
+    def _goal_done(self) -> None:
+        """Set the expire timer to the next finished goal's expiry (rcl_action's recalculation).
+
+        Called when a goal gets its result and after each expiry pass. Counted from each goal's
+        acceptance stamp, so a goal that ran longer than the timeout expires at the next pass:
+        its client asked for the result on acceptance, as action clients do.
+        """
+        timer = self._expiry_timer
+        now_ns = timer.clock.now_ns()
+        timeout_ns = round(self.result_timeout * 1e9)
+        with self._goals_lock:
+            finished = [h.stamp.nanoseconds for h in self._goals.values() if h._result_ready]
+        if not finished:
+            timer.cancel()
+            return
+        # A timer's period must be positive: "due now" is the smallest one.
+        timer.timer_period_ns = max(1, timeout_ns - (now_ns - min(finished)))
+        timer.reset()
 
     @property
     def malformed_requests(self) -> int:
@@ -438,8 +460,3 @@ class ActionServer(ActionEndpoint):
             entity.destroy()
         self.node._forget(self)
 
-
-def _steady_clock() -> Any:
-    from ar4sim.graph.clock import Clock, ClockType
-
-    return Clock(ClockType.STEADY_TIME)
