@@ -1,14 +1,7 @@
 """The node graph: Context, Node, topics, services, actions, parameters, clock, executors."""
 
-from ar4sim.graph.action import (
-    ActionClient,
-    ActionServer,
-    CancelResponse,
-    ClientGoalHandle,
-    GoalResponse,
-    GoalStatus,
-    ServerGoalHandle,
-)
+from typing import TYPE_CHECKING, Any
+
 from ar4sim.graph.callback_groups import (
     CallbackGroup,
     MutuallyExclusiveCallbackGroup,
@@ -102,3 +95,29 @@ __all__ = [
     "qos_profile_services_default",
     "qos_profile_system_default",
 ]
+
+# The action names load with their first use: a command that only echoes a topic does not pay
+# for the action machinery's import.
+_ACTION_NAMES = frozenset({
+    "ActionClient", "ActionServer", "CancelResponse", "ClientGoalHandle", "GoalResponse",
+    "GoalStatus", "ServerGoalHandle",
+})
+
+if TYPE_CHECKING:
+    from ar4sim.graph.action import (
+        ActionClient,
+        ActionServer,
+        CancelResponse,
+        ClientGoalHandle,
+        GoalResponse,
+        GoalStatus,
+        ServerGoalHandle,
+    )
+
+
+def __getattr__(name: str) -> Any:
+    if name in _ACTION_NAMES:
+        from ar4sim.graph import action
+
+        return getattr(action, name)
+    raise AttributeError(f"module 'ar4sim.graph' has no attribute {name!r}")
