@@ -22,6 +22,7 @@ from ar4sim.graph.meeting_point import Standby
 from ar4sim.graph.ros_args import RosArgs, parse_ros_args
 from ar4sim.graph.sim_time import SimTimeFeeds
 from ar4sim.graph.transport import TransportSettings, open_session
+from ar4sim.graph.wall_ticks import WallTicks
 
 if TYPE_CHECKING:
     from ar4sim.graph.node import Node
@@ -109,6 +110,8 @@ class Context:
         self._ids = itertools.count(0)
         self._bus = IntraProcessBus()
         self._sim_time = SimTimeFeeds()
+        self.wall_ticks = WallTicks()
+        """The process's periodic work on the host's time (goal monitors), on one thread."""
         self._local_gids: set[bytes] = set()
         self._nodes: list[Node] = []
         self._lock = threading.Lock()
@@ -222,6 +225,7 @@ class Context:
             node.destroy_node()
         with self._lock:
             self._closed = True
+        self.wall_ticks.close()
         self.graph.stop()
         if self._standby is not None:
             self._standby.close()

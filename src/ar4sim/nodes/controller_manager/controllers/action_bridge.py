@@ -2,9 +2,10 @@
 
 The server checks each goal request with `check` (a reason string rejects it), hands an accepted
 goal to the controller with `start` (which returns the controller's `GoalHandle`), and then, at
-the controller's `action_monitor_rate`, forwards the latest feedback and watches for the end:
-the controller's outcome becomes the action's (succeeded, aborted or canceled) and its result.
-A cancel request is passed to `cancel`.
+the controller's `action_monitor_rate`, forwards the latest feedback and passes a cancel request
+to `cancel`: on the Context's wall ticks, one thread for every goal of the process, as a wall
+timer per goal runs it in ros2_controllers. The goal's own thread waits for the end: the
+controller's outcome becomes the action's (succeeded, aborted or canceled) and its result.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ class ActionBridge:
         from ar4sim.graph import ReentrantCallbackGroup
         from ar4sim.graph.action import ActionServer
 
+        self._node = node
         self._check = check
         self._start = start
         self._cancel = cancel
@@ -77,15 +79,15 @@ class ActionBridge:
     def _follow(self, goal_handle: Any) -> Any:
         handle = self._start(goal_handle.request)
         period_s = 1.0 / max(self._rate(), 0.1)
-        cancel_sent = False
-        while not handle.done.wait(period_s):
-            if goal_handle.is_cancel_requested and not cancel_sent:
-                self._cancel(handle)
-                cancel_sent = True
-                continue
-            fb = handle.take_feedback()
-            if fb is not None and self._feedback is not None:
-                goal_handle.publish_feedback(self._feedback(fb))
+        # The monitor's work (feedback, a cancel request) runs on the process's wall ticks, as
+        # ros2_controllers run it on a wall timer; this thread only waits for the goal's end.
+        watch = _GoalWatch(self, goal_handle, handle)
+        tick = self._node.context.wall_ticks.every(period_s, watch.tick,
+                                                   f"{self.server.action_name} monitor")
+        try:
+            handle.done.wait()
+        finally:
+            tick.cancel()
         status = handle.status
         if status is GoalStatus.SUCCEEDED:
             goal_handle.succeed()
@@ -95,3 +97,28 @@ class ActionBridge:
             # preempted or canceled by the controller itself: the client sees an abort
             goal_handle.abort()
         return self._result(handle.result)
+
+
+class _GoalWatch:
+    """One executing goal's monitor tick: the latest feedback out, a cancel request passed on."""
+
+    __slots__ = ("_bridge", "_goal_handle", "_handle", "_cancel_sent")
+
+    def __init__(self, bridge: ActionBridge, goal_handle: Any,
+                 handle: GoalHandle[Any, Any, Any]) -> None:
+        self._bridge = bridge
+        self._goal_handle = goal_handle
+        self._handle = handle
+        self._cancel_sent = False
+
+    def tick(self) -> None:
+        if self._handle.done.is_set():
+            return  # the goal's thread reports the end: no feedback after it
+        bridge = self._bridge
+        if self._goal_handle.is_cancel_requested and not self._cancel_sent:
+            bridge._cancel(self._handle)
+            self._cancel_sent = True
+            return
+        fb = self._handle.take_feedback()
+        if fb is not None and bridge._feedback is not None:
+            self._goal_handle.publish_feedback(bridge._feedback(fb))
