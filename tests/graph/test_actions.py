@@ -1,6 +1,8 @@
+import contextlib
 import threading
 import time
 from collections.abc import Iterator
+from typing import Any
 
 import pytest
 
@@ -196,38 +198,48 @@ def test_action_in_graph_of_other_process(remote: Remote) -> None:
     assert "/fibonacci_client" in graph.action_clients("/far/fibonacci")
 
 
-def test_in_process_server_result_kept_then_expired(ctx: Context) -> None:
-    node = Node(ctx, "quick_server")
-    server = ActionServer(
-        node,
-        FIB,
-        "quick",
-        lambda goal: (goal.succeed(), ctx.store.new(FIB + "_Result", sequence=[7]))[1],
-        callback_group=ReentrantCallbackGroup(),
-        goal_callback=lambda g: GoalResponse.ACCEPT,
-        cancel_callback=lambda g: CancelResponse.REJECT,
-        result_timeout=0.2,
-    )
-    client = ActionClient(node, FIB, "quick")
-    executor = MultiThreadedExecutor(num_threads=2)
+@contextlib.contextmanager
+def _served(node: Node, name: str, execute: Any, result_timeout: float,
+            **callbacks: Any) -> Iterator[tuple[ActionServer, ActionClient]]:
+    """Yield an in-process Fibonacci server and a client of it, spun by a three-thread executor."""
+    server = ActionServer(node, FIB, name, execute, callback_group=ReentrantCallbackGroup(),
+                          result_timeout=result_timeout, **callbacks)
+    client = ActionClient(node, FIB, name)
+    executor = MultiThreadedExecutor(num_threads=3)
     executor.add_node(node)
     thread = threading.Thread(target=executor.spin, daemon=True)
     thread.start()
     try:
         assert client.wait_for_server(5.0)
-        result = client.send_goal(ctx.store.new(FIB + "_Goal", order=1), timeout_s=5.0)
-        assert result.status == GoalStatus.SUCCEEDED and list(result.result.sequence) == [7]
-        assert len(server.goal_handles()) == 1
-        deadline = time.monotonic() + 3.0
-        while server.goal_handles() and time.monotonic() < deadline:
-            time.sleep(0.02)
-        assert server.goal_handles() == []
+        yield server, client
     finally:
         executor.shutdown()
         thread.join(2.0)
 
 
-def _clock_at(ctx: Context, seconds: int) -> object:
+def _wait_gone(server: ActionServer, within_s: float) -> None:
+    deadline = time.monotonic() + within_s
+    while server.goal_handles() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert server.goal_handles() == []
+
+
+def test_in_process_server_result_kept_then_expired(ctx: Context) -> None:
+    node = Node(ctx, "quick_server")
+
+    def execute(goal: Any) -> Any:
+        goal.succeed()
+        return ctx.store.new(FIB + "_Result", sequence=[7])
+
+    with _served(node, "quick", execute, 0.2, goal_callback=lambda g: GoalResponse.ACCEPT,
+                 cancel_callback=lambda g: CancelResponse.REJECT) as (server, client):
+        result = client.send_goal(ctx.store.new(FIB + "_Goal", order=1), timeout_s=5.0)
+        assert result.status == GoalStatus.SUCCEEDED and list(result.result.sequence) == [7]
+        assert len(server.goal_handles()) == 1
+        _wait_gone(server, 3.0)
+
+
+def _clock_at(ctx: Context, seconds: int) -> Any:
     stamp = ctx.store.new("builtin_interfaces/msg/Time", sec=seconds, nanosec=0)
     return ctx.store.new("rosgraph_msgs/msg/Clock", clock=stamp)
 
@@ -242,20 +254,12 @@ def test_results_expire_on_the_server_nodes_sim_clock_counted_from_acceptance(
     clock_pub.publish(_clock_at(ctx, 100))
     finish = threading.Event()
 
-    def execute(goal: object) -> object:
+    def execute(goal: Any) -> Any:
         finish.wait(5.0)
-        goal.succeed()  # type: ignore[attr-defined]
+        goal.succeed()
         return ctx.store.new(FIB + "_Result", sequence=[1])
 
-    server = ActionServer(node, FIB, "kept", execute, callback_group=ReentrantCallbackGroup(),
-                          result_timeout=10.0)
-    client = ActionClient(node, FIB, "kept")
-    executor = MultiThreadedExecutor(num_threads=3)
-    executor.add_node(node)
-    thread = threading.Thread(target=executor.spin, daemon=True)
-    thread.start()
-    try:
-        assert client.wait_for_server(5.0)
+    with _served(node, "kept", execute, 10.0) as (server, client):
         sent = client.send_goal_async(ctx.store.new(FIB + "_Goal", order=1))
         assert sent.wait(5.0)
         handle = sent.result()
@@ -271,13 +275,7 @@ def test_results_expire_on_the_server_nodes_sim_clock_counted_from_acceptance(
         time.sleep(0.2)
         assert len(server.goal_handles()) == 1
         clock_pub.publish(_clock_at(ctx, 111))  # 11 s after acceptance: gone
-        deadline = time.monotonic() + 3.0
-        while server.goal_handles() and time.monotonic() < deadline:
-            time.sleep(0.02)
-        assert server.goal_handles() == []
-    finally:
-        executor.shutdown()
-        thread.join(2.0)
+        _wait_gone(server, 3.0)
 
 
 def test_a_goal_that_ran_past_the_result_timeout_expires_once_done_its_result_delivered(
@@ -285,26 +283,12 @@ def test_a_goal_that_ran_past_the_result_timeout_expires_once_done_its_result_de
 ) -> None:
     node = Node(ctx, "slow_server")
 
-    def execute(goal: object) -> object:
+    def execute(goal: Any) -> Any:
         time.sleep(0.3)  # longer than the timeout below
-        goal.succeed()  # type: ignore[attr-defined]
+        goal.succeed()
         return ctx.store.new(FIB + "_Result", sequence=[2])
 
-    server = ActionServer(node, FIB, "slow", execute, callback_group=ReentrantCallbackGroup(),
-                          result_timeout=0.1)
-    client = ActionClient(node, FIB, "slow")
-    executor = MultiThreadedExecutor(num_threads=3)
-    executor.add_node(node)
-    thread = threading.Thread(target=executor.spin, daemon=True)
-    thread.start()
-    try:
-        assert client.wait_for_server(5.0)
+    with _served(node, "slow", execute, 0.1) as (server, client):
         result = client.send_goal(ctx.store.new(FIB + "_Goal", order=1), timeout_s=5.0)
         assert result.status == GoalStatus.SUCCEEDED and list(result.result.sequence) == [2]
-        deadline = time.monotonic() + 2.0
-        while server.goal_handles() and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert server.goal_handles() == []
-    finally:
-        executor.shutdown()
-        thread.join(2.0)
+        _wait_gone(server, 2.0)
