@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from ar4sim.graph.errors import ContextClosedError, GraphError
+from ar4sim.graph.held_sends import HeldSends
 from ar4sim.graph.intra_process import IntraProcessBus
 from ar4sim.graph.introspection import GraphView
 from ar4sim.graph.liveliness import EntityKind, EntityToken
@@ -112,6 +113,8 @@ class Context:
         self._sim_time = SimTimeFeeds()
         self.wall_ticks = WallTicks()
         """The process's periodic work on the host's time (goal monitors), on one thread."""
+        self.held_sends = HeldSends()
+        """Sends to other processes a thread may hold and send together (the world's batches)."""
         self._local_gids: set[bytes] = set()
         self._nodes: list[Node] = []
         self._lock = threading.Lock()

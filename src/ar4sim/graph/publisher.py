@@ -87,6 +87,7 @@ class Publisher:
             self._remote_matched = self._zpub.matching_status.matching
             self._matching_listener = self._zpub.declare_matching_listener(self._on_matching)
         self._local = ctx._bus.add_publisher(self)
+        self._held = ctx.held_sends.box
         self._destroyed = False
         self._warned = False
         self.publish_count = 0
@@ -187,6 +188,14 @@ class Publisher:
         return self._put(self._encode(msg)) if self._remote_matched else True
 
     def _put(self, payload: bytes) -> bool:
+        """Send CDR bytes to other processes now, or when this thread's held sends go out."""
+        held = self._held.held
+        if held is not None:
+            held.append((self, payload))
+            return True
+        return self._send_now(payload)
+
+    def _send_now(self, payload: bytes) -> bool:
         """Send CDR bytes to other processes, with rmw_zenoh's attachment; False if it failed."""
         try:
             self._zpub.put(payload, attachment=attachment.encode(next(self._seq), self.gid))

@@ -16,6 +16,7 @@ import enum
 import math
 import threading
 from collections.abc import Callable, Mapping
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -344,15 +345,20 @@ class World:
             run = min(run, -((now_ns - due()) // step_ns))
         return max(1, run)
 
-    def run(self, stop: threading.Event, on_status: Callable[[StepStatus], None] | None = None
-            ) -> None:
-        """Step until `stop` is set, paced to the real-time factor, idle while paused."""
+    def run(self, stop: threading.Event, on_status: Callable[[StepStatus], None] | None = None,
+            around_batch: Callable[[], AbstractContextManager[object]] = nullcontext) -> None:
+        """Step until `stop` is set, paced to the real-time factor, idle while paused.
+
+        Each batch of steps (see `_batch`) runs inside `around_batch()`: the world server holds
+        the graph's sends to other processes there, so that a batch's messages leave together.
+        """
         while not stop.is_set():
             with self.lock:
                 if self._paused:
                     self._wake.wait(timeout=0.05)
                     continue
-                status = self._step(self._batch(), stop_on_pause=True)
+                with around_batch():
+                    status = self._step(self._batch(), stop_on_pause=True)
             if not status.ok and on_status is not None:
                 on_status(status)
             self._pacer.wait(status.time_ns / NS_PER_S)

@@ -166,8 +166,11 @@ class WorldServer:
         if paused:
             self.world.pause()
         self._publish_clock(force=True)
+        # The batch's sends to other processes leave together at its end (`graph/held_sends`).
         self._thread = threading.Thread(
-            target=self.world.run, args=(self._stop, self._report), name="world", daemon=True
+            target=self.world.run, args=(self._stop, self._report,
+                                         self.node.context.held_sends.hold),
+            name="world", daemon=True,
         )
         self._thread.start()
         self._idle_thread = threading.Thread(target=self._idle_clock, name="world-clock",
