@@ -221,3 +221,23 @@ def test_an_interface_the_simulation_lacks_is_refused() -> None:
     assert system.on_init(info) is CallbackReturn.ERROR
     assert "command interface 'acceleration' is not simulated" in system.last_error
     assert "valid: position, velocity, effort" in system.last_error
+
+
+def test_a_system_takes_only_its_own_entries_of_the_world_arrays_wherever_they_lie() -> None:
+    import numpy as np
+
+    from ar4sim.sim.hardware import _take
+
+    states = [StateInterface(f"j{i}", "position") for i in range(3)]
+    world_array = np.arange(100.0) * 10.0
+    # Next to each other (one arm's joints): a slice, a view of the world's array.
+    take, reads = _take([(states[0], 40), (states[1], 41), (states[2], 43)])
+    assert isinstance(take, slice)
+    values = world_array[take].tolist()
+    assert [values[k] for _, k in reads] == [400.0, 410.0, 430.0]
+    # Far apart: the indices themselves.
+    take, reads = _take([(states[0], 3), (states[1], 90), (states[2], 50)])
+    assert isinstance(take, np.ndarray)
+    values = world_array[take].tolist()
+    assert [values[k] for _, k in reads] == [30.0, 900.0, 500.0]
+    assert _take([]) == (slice(0, 0), [])

@@ -108,6 +108,12 @@ class MujocoSystem(HardwareComponent):
         self._joints: list[_Joint] = []
         self._generation = -1
         self._qpos = self._qvel = self._ctrl = np.zeros(0)
+        self._qfrc_actuator = self._qfrc_applied = np.zeros(0)
+        # What `read` takes from the world's arrays (only this arm's part of them) and where
+        # each state's value lands in what it took.
+        self._qpos_take: _Take = slice(0, 0)
+        self._qvel_take: _Take = slice(0, 0)
+        self._effort_take: _Take = slice(0, 0)
         self._position_reads: list[tuple[StateInterface, int]] = []
         self._velocity_reads: list[tuple[StateInterface, int]] = []
         self._effort_reads: list[tuple[StateInterface, int]] = []
@@ -219,15 +225,18 @@ class MujocoSystem(HardwareComponent):
         """Copy joint positions, velocities and efforts from the world into the states."""
         if self._generation != self._world.generation and not self._resolve():
             return ReturnType.ERROR
-        data = self._world.data
-        # Whole arrays as floats at once: cheaper than a numpy scalar per value.
-        qpos, qvel = self._qpos.tolist(), self._qvel.tolist()
-        for handle, index in self._position_reads:
-            handle.set_value(qpos[index])
-        for handle, index in self._velocity_reads:
-            handle.set_value(qvel[index])
-        for handle, index in self._effort_reads:
-            handle.set_value(data.qfrc_actuator[index] + data.qfrc_applied[index])
+        # This arm's part of the world's arrays as floats at once: cheaper than a numpy scalar
+        # per value, and independent of how many other arms the world holds.
+        qpos, qvel = self._qpos[self._qpos_take].tolist(), self._qvel[self._qvel_take].tolist()
+        for handle, k in self._position_reads:
+            handle.set_value(qpos[k])
+        for handle, k in self._velocity_reads:
+            handle.set_value(qvel[k])
+        if self._effort_reads:
+            take = self._effort_take
+            effort = (self._qfrc_actuator[take] + self._qfrc_applied[take]).tolist()
+            for handle, k in self._effort_reads:
+                handle.set_value(effort[k])
         return ReturnType.OK
 
     def write(self, time_s: float, period_s: float) -> ReturnType:
@@ -350,13 +359,17 @@ class MujocoSystem(HardwareComponent):
         # bumps the generation): MjData builds a new view on every attribute access.
         data = world.data
         self._qpos, self._qvel, self._ctrl = data.qpos, data.qvel, data.ctrl
-        # What `read` copies, as (state, index) pairs: no per-joint attribute lookups there.
-        self._position_reads = [(j.position_state, j.qpos) for j in self._joints
-                                if j.position_state is not None]
-        self._velocity_reads = [(j.velocity_state, j.dof) for j in self._joints
-                                if j.velocity_state is not None]
-        self._effort_reads = [(j.effort_state, j.dof) for j in self._joints
-                              if j.effort_state is not None]
+        self._qfrc_actuator, self._qfrc_applied = data.qfrc_actuator, data.qfrc_applied
+        # What `read` copies, as (state, place in what it took) pairs: no per-joint attribute
+        # lookups there.
+        positions = [(j.position_state, j.qpos) for j in self._joints
+                     if j.position_state is not None]
+        velocities = [(j.velocity_state, j.dof) for j in self._joints
+                      if j.velocity_state is not None]
+        efforts = [(j.effort_state, j.dof) for j in self._joints if j.effort_state is not None]
+        self._qpos_take, self._position_reads = _take(positions)
+        self._qvel_take, self._velocity_reads = _take(velocities)
+        self._effort_take, self._effort_reads = _take(efforts)
         # What `write` sets: each servo's input from its joint's commands, and the joints
         # driven per step instead.
         self._servo_writes = [
@@ -367,6 +380,26 @@ class MujocoSystem(HardwareComponent):
         self._driven = [j for j in self._joints if j.actuator < 0]
         self._generation = world.generation
         return True
+
+
+_Take = slice | np.ndarray
+"""How to index a world array for one arm's entries: a slice (a view) or the indices."""
+_Reads = list[tuple["StateInterface", int]]
+
+
+def _take(reads: _Reads) -> tuple[_Take, _Reads]:
+    """Return how to take `reads`' indices from a world array, and where each value lands.
+
+    An arm's joints sit next to each other in the world's arrays, so a slice (a view, no copy)
+    usually covers them; a gather of the indices serves the rest.
+    """
+    if not reads:
+        return slice(0, 0), []
+    indices = [index for _, index in reads]
+    low, high = min(indices), max(indices) + 1
+    if high - low <= 2 * len(indices):
+        return slice(low, high), [(state, index - low) for state, index in reads]
+    return np.array(indices, dtype=np.intp), [(state, k) for k, (state, _) in enumerate(reads)]
 
 
 def _servo_lead_s(model: object, actuator: int) -> float:
