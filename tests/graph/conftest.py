@@ -6,7 +6,8 @@ import os
 import subprocess
 import sys
 import textwrap
-from collections.abc import Iterator
+import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -14,6 +15,16 @@ import pytest
 from ar4sim.graph import Context
 
 REPO = Path(__file__).resolve().parents[2]
+
+
+def until(condition: Callable[[], object], within_s: float) -> bool:
+    """Return True once `condition()` holds, polling every 10 ms; False after `within_s`."""
+    deadline = time.monotonic() + within_s
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.01)
+    return True
 
 
 @pytest.fixture

@@ -21,7 +21,7 @@ from ar4sim.graph.action import CancelReturnCode
 from ar4sim.graph.action.server import uuid_bytes
 from ar4sim.graph.qos import qos_profile_action_status_default
 
-from .conftest import Peer
+from .conftest import Peer, until
 
 FIB = "example_interfaces/action/Fibonacci"
 
@@ -218,9 +218,7 @@ def _served(node: Node, name: str, execute: Any, result_timeout: float,
 
 
 def _wait_gone(server: ActionServer, within_s: float) -> None:
-    deadline = time.monotonic() + within_s
-    while server.goal_handles() and time.monotonic() < deadline:
-        time.sleep(0.01)
+    until(lambda: not server.goal_handles(), within_s)
     assert server.goal_handles() == []
 
 
