@@ -114,9 +114,9 @@ class MujocoSystem(HardwareComponent):
         self._qpos_take: _Take = slice(0, 0)
         self._qvel_take: _Take = slice(0, 0)
         self._effort_take: _Take = slice(0, 0)
-        self._position_reads: list[tuple[StateInterface, int]] = []
-        self._velocity_reads: list[tuple[StateInterface, int]] = []
-        self._effort_reads: list[tuple[StateInterface, int]] = []
+        self._position_reads: _Reads = []
+        self._velocity_reads: _Reads = []
+        self._effort_reads: _Reads = []
         self._servo_writes: list[tuple[int, CommandInterface | None, CommandInterface | None,
                                        float, float, float, float]] = []
         self._driven: list[_Joint] = []
@@ -384,7 +384,8 @@ class MujocoSystem(HardwareComponent):
 
 _Take = slice | np.ndarray
 """How to index a world array for one arm's entries: a slice (a view) or the indices."""
-_Reads = list[tuple["StateInterface", int]]
+_Reads = list[tuple[StateInterface, int]]
+"""(state, place) pairs: each state and where its value lies in what `read` took."""
 
 
 def _take(reads: _Reads) -> tuple[_Take, _Reads]:
